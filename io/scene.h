@@ -59,6 +59,9 @@ struct StageSpec {
   double timeStep = 0;              // dynamic: s
   double alpha = -0.05;             // dynamic: HHT-alpha in [-1/3, 0]
   int outputEvery = 1;              // dynamic: a VTK frame every this many steps
+  bool consistentMass = false;      // dynamic: the pipe's consistent translational mass
+  double rayleighMass = 0;          // dynamic: Rayleigh damping C = a0 M + a1 K: a0, 1/s
+  double rayleighStiffness = 0;     // dynamic: a1, s (K: the beam's tangent stiffness)
   std::vector<NodeRef> history;     // dynamic: nodes whose displacements history.csv records
   std::vector<BoundaryConditionSpec> boundaryConditions;
   std::vector<NodalLoadSpec> loads;

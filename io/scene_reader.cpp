@@ -186,6 +186,13 @@ const std::vector<KeyDoc>& stageKeys() {
        "HHT-alpha parameter of a dynamic stage (0: trapezoidal rule, no numerical damping)."},
       {"output_every", "integer >= 1, default 1",
        "A dynamic stage writes a VTK frame every this many steps."},
+      {"mass", "string, default \"lumped\", one of: lumped, consistent",
+       "The pipe's mass matrix in a dynamic stage: half of each element's mass at each node, or "
+       "the consistent translational mass of linear interpolation, m L / 6 [2 1; 1 2] per "
+       "direction (rotary inertia stays lumped)."},
+      {"rayleigh_damping", "list of two numbers >= 0, [a0 (1/s), a1 (s)], default [0, 0]",
+       "Rayleigh damping C = a0 M + a1 K of a dynamic stage (K: the beam's tangent stiffness); "
+       "damping ratio a0 / (2 omega) + a1 omega / 2 at angular frequency omega."},
       {"history", "list of node sets, optional (dynamic stages)",
        "Nodes whose displacements history.csv records at every time step, besides the modules' "
        "figures (top tension, touchdown, ...)."},
@@ -1053,7 +1060,8 @@ void Reader::readStages(const Field& top, Scene& scene) {
         if (checkChoice(type, *v, {"static", "dynamic"})) stage.type = *v;
     // Keys of the other kind of stage are errors, not silently ignored.
     const bool dynamic = stage.type == "dynamic";
-    for (const char* key : {"duration", "time_step", "alpha", "output_every", "history"}) {
+    for (const char* key : {"duration", "time_step", "alpha", "output_every", "history", "mass",
+                            "rayleigh_damping"}) {
       Field f = field(s, key);
       if (f.present && !dynamic)
         report(f, std::string("is a key of dynamic stages; this stage is static"));
@@ -1071,6 +1079,20 @@ void Reader::readStages(const Field& top, Scene& scene) {
       if (every.present)
         if (std::optional<long long> n = integer(every, 1, 1000000000LL))
           stage.outputEvery = static_cast<int>(*n);
+      Field mass = field(s, "mass");
+      if (mass.present)
+        if (std::optional<std::string> v = string(mass))
+          if (checkChoice(mass, *v, {"lumped", "consistent"})) stage.consistentMass = *v == "consistent";
+      Field rayleigh = field(s, "rayleigh_damping");
+      if (rayleigh.present)
+        if (std::optional<std::vector<double>> v = numberList(rayleigh, Range{0.0, false, kInf, false})) {
+          if (v->size() != 2) {
+            report(rayleigh, "needs two numbers, [a0, a1]");
+          } else {
+            stage.rayleighMass = (*v)[0];
+            stage.rayleighStiffness = (*v)[1];
+          }
+        }
     }
     Field steps = field(s, "load_steps");
     if (steps.present) {

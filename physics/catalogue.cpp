@@ -28,6 +28,13 @@ ParameterSpec optional(std::string name, ParameterKind kind, std::string doc) {
   return spec;
 }
 
+ParameterSpec optionalPositive(std::string name, std::string doc) {
+  ParameterSpec spec = optional(std::move(name), ParameterKind::Number, std::move(doc));
+  spec.minimum = 0;
+  spec.minimumExclusive = true;
+  return spec;
+}
+
 ParameterSpec positive(std::string name, std::string doc) {
   ParameterSpec spec = required(std::move(name), ParameterKind::Number, std::move(doc));
   spec.minimum = 0;
@@ -52,6 +59,14 @@ ParameterSpec number(std::string name, double byDefault, double minimum, std::st
 ParameterSpec choice(std::string name, std::vector<std::string> choices, std::string doc) {
   ParameterSpec spec = required(std::move(name), ParameterKind::String, std::move(doc));
   spec.choices = std::move(choices);
+  return spec;
+}
+
+ParameterSpec choice(std::string name, std::vector<std::string> choices, std::string byDefault,
+                     std::string doc) {
+  ParameterSpec spec = choice(std::move(name), std::move(choices), std::move(doc));
+  spec.required = false;
+  spec.defaultValue = std::move(byDefault);
   return spec;
 }
 
@@ -111,7 +126,11 @@ const std::vector<ModuleInfo>& moduleCatalogue() {
         flag("finite_depth", false, "use environment.water_depth (false: deep water, the paper)"),
         number("ramp", 0.0, 0,
                "ramp the sea and the vessel's wave motion in over this many seconds from t = 0 "
-               "(smooth cosine; 0: start at full height)")},
+               "(smooth cosine; 0: start at full height)"),
+        choice("kinematics", {"per_step", "exact"}, "per_step",
+               "how hydrodynamics and buoyancy evaluate the sea in a time step: once per step, "
+               "then to first order in each point's motion (per_step), or at every Newton iterate "
+               "(exact; about 50 times the cost with 100 components)")},
        {"gravity", "surface_level", "water_depth"},
        [](const ModuleParameters& p, const Model&, const Environment& environment) {
          return std::unique_ptr<PhysicsModule>(new Waves(p, environment));
@@ -153,6 +172,9 @@ const std::vector<ModuleInfo>& moduleCatalogue() {
        {positive("penalty", "contact stiffness per node, N/m (the paper's 1e8)"),
         coefficient("axial_friction", "Coulomb coefficient along the pipe (the paper: 0)"),
         coefficient("lateral_friction", "Coulomb coefficient across the pipe"),
+        optionalPositive("mobilisation_distance",
+                         "tangential displacement that mobilises full friction, m (stick stiffness "
+                         "mu F_n / d; default: the paper's mu * penalty)"),
         optional("plane_point", ParameterKind::Vector3, "a point of a plane seabed, m"),
         optional("plane_normal", ParameterKind::Vector3, "upward normal of a plane seabed"),
         optional("profile_distance", ParameterKind::NumberList,

@@ -53,6 +53,9 @@ struct EvaluationContext {
   // velocityFactor * df/dv (its damping) to the tangent. Configuration::velocity is the trial one.
   double velocityFactor = 0.0;
   double time = 0.0;  // s, the time the state is at (0 in static stages)
+  // Rayleigh's stiffness-proportional damping a1 (s) of a dynamic stage: a module with an elastic
+  // stiffness (the beam) adds a1 K v for the deformation rate of its elements.
+  double stiffnessDamping = 0.0;
 };
 
 // Per-element result columns a module reports (the beam's section forces, say); the output
@@ -81,6 +84,10 @@ class PhysicsModule {
   // The name the scene uses for this module (its key under `modules:`).
   virtual std::string name() const = 0;
   virtual void addContributions(const EvaluationContext& context, ContributionSink& sink) const = 0;
+  // Called before the Newton iterations of a step, with the step's start configuration and the
+  // time the step solves for: a module may prepare what stays fixed during the step (the sea at
+  // that time, say). Evaluations at another time must not rely on it.
+  virtual void beginStep(const EvaluationContext&) {}
   // Result columns for output; most modules report nothing.
   virtual void addElementResults(const EvaluationContext&, ElementResults&) const {}
   // Called on a converged state: why it lies outside what the module models faithfully (empty

@@ -19,8 +19,10 @@ constexpr double kPi = 3.14159265358979323846;
 // m = 1 kg on a spring k = EA/L, period T = 2 pi sqrt(m/k) = 1 s. Stretched 1e-4 m statically, then
 // released in a dynamic stage; returns the free end's displacement at every step (and, through
 // `velocity`, its velocity).
+// `extra`: more keys of the dynamic stage (mass, rayleigh_damping).
 std::vector<double> releasedBar(double dt, double alpha, double duration,
-                                std::vector<double>* velocity = nullptr) {
+                                std::vector<double>* velocity = nullptr,
+                                const std::string& extra = "") {
   const std::string text = R"(
 sections:
   - {name: s, outer_diameter: 0.1, wall_thickness: 0.01, youngs_modulus: 2.0e11, poisson_ratio: 0.3,
@@ -38,7 +40,7 @@ stages:
     type: dynamic
     duration: )" + std::to_string(duration) + R"(
     time_step: )" + std::to_string(dt) + R"(
-    alpha: )" + std::to_string(alpha) + R"(
+    alpha: )" + std::to_string(alpha) + "\n" + extra + R"(
     boundary_conditions:
       - {node: bar.start, fix: all}
       - {node: bar.end, fix: [y, z, rx, ry, rz]}
@@ -61,17 +63,17 @@ stages:
   return history;
 }
 
-// The HHT-alpha amplification of an undamped oscillator (omega dt = W): its principal root
-// rho exp(i W_bar) gives the period T_bar = 2 pi dt / W_bar and damping -ln(rho) / W_bar.
-std::complex<double> principalRoot(double W, double alpha) {
+// The HHT-alpha amplification of an oscillator (omega dt = W, damping ratio zeta): its principal
+// root rho exp(i W_bar) gives the period T_bar = 2 pi dt / W_bar and damping -ln(rho) / W_bar.
+std::complex<double> principalRoot(double W, double alpha, double zeta = 0) {
   const double beta = 0.25 * (1 - alpha) * (1 - alpha), gamma = 0.5 - alpha;
   // Unknowns (d, v dt, a dt^2) at n+1 from those at n, with omega = W / dt:
-  //  a + (1 + alpha) W^2 d = alpha W^2 d_n
+  //  a + (1 + alpha) (2 zeta W v + W^2 d) = alpha (2 zeta W v_n + W^2 d_n)
   //  d - beta a = d_n + v_n + (1/2 - beta) a_n
   //  v - gamma a = v_n + (1 - gamma) a_n
   Eigen::Matrix3d A, B;
-  A << (1 + alpha) * W * W, 0, 1, 1, 0, -beta, 0, 1, -gamma;
-  B << alpha * W * W, 0, 0, 1, 1, 0.5 - beta, 0, 1, 1 - gamma;
+  A << (1 + alpha) * W * W, (1 + alpha) * 2 * zeta * W, 1, 1, 0, -beta, 0, 1, -gamma;
+  B << alpha * W * W, alpha * 2 * zeta * W, 0, 1, 1, 0.5 - beta, 0, 1, 1 - gamma;
   const Eigen::Vector3cd lambda = (A.inverse() * B).eigenvalues();
   std::complex<double> best = lambda[0];
   for (int i = 1; i < 3; ++i)
@@ -110,6 +112,33 @@ TEST(Dynamics, PeriodAndDampingOfAnOscillatorMatchTheHhtClosedForm) {
         EXPECT_GT(damping, 0.0);  // alpha < 0 only ever damps
       }
     }
+}
+
+TEST(Dynamics, ConsistentMassGivesTheOscillatorItsClosedFormPeriod) {
+  // One element, the far end free: lumped, it carries m L / 2 = 1 kg (T = 1 s); consistent, its
+  // diagonal m L / 3 (the fixed end's coupling does not act): omega^2 = 1.5 (2 pi)^2.
+  const double omega = 2 * kPi * std::sqrt(1.5), dt = 0.05;
+  const std::complex<double> expected = principalRoot(omega * dt, -0.1);
+  const std::complex<double> measured =
+      measuredRoot(releasedBar(dt, -0.1, 20.0, nullptr, "    mass: consistent\n"));
+  EXPECT_NEAR(std::arg(measured), std::arg(expected), 1e-6 * std::arg(expected));
+  EXPECT_NEAR(std::abs(measured), std::abs(expected), 1e-7);
+}
+
+TEST(Dynamics, RayleighDampingGivesTheClosedFormDampedRoot) {
+  // c = a0 m + a1 k: zeta = a0 / (2 omega) + a1 omega / 2 at omega = 2 pi; the beam's part acts on
+  // the bar's stretching rate only (its rigid part, half the end's velocity as a translation, is
+  // taken out and K removes it anyway).
+  const double a0 = 0.2, a1 = 0.005, omega = 2 * kPi, dt = 0.05;
+  const double zeta = a0 / (2 * omega) + a1 * omega / 2;
+  for (double alpha : {0.0, -0.1}) {
+    const std::complex<double> expected = principalRoot(omega * dt, alpha, zeta);
+    const std::complex<double> measured = measuredRoot(
+        releasedBar(dt, alpha, 20.0, nullptr, "    rayleigh_damping: [0.2, 0.005]\n"));
+    EXPECT_NEAR(std::arg(measured), std::arg(expected), 1e-6 * std::arg(expected)) << alpha;
+    EXPECT_NEAR(std::abs(measured), std::abs(expected), 1e-7) << alpha;
+    EXPECT_LT(std::abs(measured), std::abs(principalRoot(omega * dt, alpha)));  // it does damp
+  }
 }
 
 TEST(Dynamics, DisplacementConvergesAtSecondOrderInTheTimeStep) {

@@ -22,10 +22,12 @@ TEST(Seabed, NodeForceTangentMatchesCentralDifferenceInStickAndSlip) {
                              {40, 50, 45})};
   const Eigen::Vector3d a = Eigen::Vector3d(1, 0.2, 0).normalized();
   const Eigen::Vector3d l = Eigen::Vector3d::UnitZ().cross(a);
-  const FrictionCoefficients mu{0.3, 0.6};
+  // The paper's stick stiffness mu p, and mu F_n / d_m (F_n then enters the stick force too).
+  const FrictionCoefficients frictions[] = {{0.3, 0.6}, {0.3, 0.6, 0.012}};
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-1, 1);
   int stick = 0, slip = 0;
+  for (const FrictionCoefficients& mu : frictions)
   for (const SeabedSurface& seabed : surfaces)
     for (int trial = 0; trial < 20; ++trial) {
       const Eigen::Vector3d x(10 * u(rng), 10 * u(rng), -50 + 0.16 - 0.01 * (1.5 + u(rng)));
@@ -43,8 +45,8 @@ TEST(Seabed, NodeForceTangentMatchesCentralDifferenceInStickAndSlip) {
       }
       EXPECT_LT((fd - c.dForce).norm(), 1e-6 * c.dForce.norm()) << "trial " << trial;
     }
-  EXPECT_GT(stick, 3);  // both regimes were exercised
-  EXPECT_GT(slip, 3);
+  EXPECT_GT(stick, 6);  // both regimes were exercised
+  EXPECT_GT(slip, 6);
 }
 
 const char* kResting = R"(
@@ -83,7 +85,7 @@ TEST(Seabed, RestingPipePenetratesByItsSubmergedWeightOverThePenalty) {
 // 2000 N per node) and moved sideways through the lateral positions of `path`, one stage each,
 // rotations and x held, after a first stage that only presses it down. Returns the lateral support
 // reaction per node at the end.
-double lateralReaction(const std::vector<double>& path) {
+double lateralReaction(const std::vector<double>& path, const std::string& friction = "") {
   // Axis at z = -49.8, seabed at -50, radius 0.161925: this drop gives 0.02 m of penetration.
   const std::string dz = "-0.058075";
   std::string text = R"(
@@ -95,10 +97,11 @@ lines:
 environment: {water_depth: 50}
 modules:
   beam: {}
-  seabed: {penalty: 1.0e5, lateral_friction: 0.5}
+  seabed: {penalty: 1.0e5, lateral_friction: 0.5FRICTION}
 solver: {relative_update_tolerance: 1.0e-12}
 stages:
 )";
+  text.replace(text.find("FRICTION"), 8, friction);
   // First pressed into the seabed, then moved sideways.
   std::vector<double> ys{0.0};
   ys.insert(ys.end(), path.begin(), path.end());
@@ -127,6 +130,24 @@ TEST(Seabed, FrictionSticksBelowMuNAndSlipsAboveAlongTheClosedFormLoop) {
     }
     const std::vector<double> prefix(path.begin(), path.begin() + k + 1);
     EXPECT_NEAR(lateralReaction(prefix), f, 1e-6 * slipForce) << "after stage " << k;
+  }
+}
+
+TEST(Seabed, MobilisationDistanceSetsWhereFrictionIsFullyMobilised) {
+  // mu N = 1000 N mobilised after d_m = 0.03 m whatever the penalty: stick stiffness
+  // mu N / d_m = 3.33e4 N/m. Out to +0.02 (stick), +0.05 (slip), back to 0 (unloads, slips back).
+  const std::vector<double> path{0.02, 0.05, 0.0};
+  const double slipForce = 0.5 * 1e5 * 0.02, stiffness = slipForce / 0.03;
+  double anchor = 0;
+  for (size_t k = 0; k < path.size(); ++k) {
+    double f = stiffness * (path[k] - anchor);
+    if (std::abs(f) > slipForce) {
+      f = std::copysign(slipForce, f);
+      anchor = path[k] - f / stiffness;
+    }
+    const std::vector<double> prefix(path.begin(), path.begin() + k + 1);
+    EXPECT_NEAR(lateralReaction(prefix, ", mobilisation_distance: 0.03"), f, 1e-6 * slipForce)
+        << "after stage " << k;
   }
 }
 

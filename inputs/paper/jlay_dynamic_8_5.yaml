@@ -3,14 +3,21 @@
 #
 # Stages 1-2 are those of the static scene (settle on the seabed, lift the end 60 m). Stage 3 moves
 # the end onto the vessel's hang-off point at t = 0 (the centre of motion, 10 m above the water).
-# Stage 4 integrates 180 s with HHT-alpha (alpha = -0.1, dt = 0.1 s, 1800 steps): the first end is
+# Stage 4 integrates 180 s with HHT-alpha (alpha = -0.3, dt = 0.1 s, 1800 steps): the first end is
 # held in all three directions (the paper holds it by penalty; here it is a support), the last
 # follows the vessel in a Pierson-Moskowitz sea, Hs = 3 m, Tz = 7 s, travelling at 110 deg to the
 # vessel's heading (100 components, seed 2019, ramped in over the first 20 s). Morison drag (C_d = 1) and added mass (C_a = 1) on
-# the submerged pipe; lateral seabed friction 0.5.
+# the submerged pipe; lateral seabed friction 0.5, fully mobilised after 20 mm of sliding.
 #
 # Choices the paper does not give: the vessel is a 140 x 30 x 8 m box hull with closed-form RAOs
-# (physics/vessel/vessel_motion.h), the friction coefficient and the Morison coefficients.
+# (physics/vessel/vessel_motion.h), the friction coefficient and the Morison coefficients; alpha and
+# the friction's mobilisation distance, for numerical reasons:
+#  - alpha = -0.3 (near -1/3, the strongest HHT damping of high frequencies): with alpha = -0.1 the stiff,
+#    undamped penalty contact (2 pi sqrt(m/p) = 0.02 s against dt = 0.1 s) feeds energy into the
+#    nodes near the anchor, which end up bouncing up to 1 m off the bed after ~50 s;
+#  - mobilisation_distance 0.02 m: with the paper's stick stiffness mu * penalty (5e7 N/m per node)
+#    Newton cycles between the two slip directions (physics/seabed/seabed.h): 7 iterations per step
+#    and backtracking; with 20 mm, 2.9 per step.
 # history.csv of 04_lay holds the top tension, touchdown and the displacements of nodes 3, 7, 10
 # and 19 (the paper's A-D: on the seabed, just above it, ~10 m above it, near the surface).
 #
@@ -37,7 +44,7 @@ modules:
   beam: {}
   gravity: {}
   buoyancy: {}
-  seabed: {penalty: 1.0e8, axial_friction: 0, lateral_friction: 0.5}
+  seabed: {penalty: 1.0e8, axial_friction: 0, lateral_friction: 0.5, mobilisation_distance: 0.02}
   waves: {type: pierson_moskowitz, hs: 3.0, tz: 7.0, direction: 110, components: 100, seed: 2019, ramp: 20}
   vessel: {reference: [0, 0, 10], heading: 0, length: 140, beam: 30, draught: 8, kg: 10}
   hydrodynamics: {drag_coefficient: 1.0, added_mass_coefficient: 1.0}
@@ -67,7 +74,7 @@ stages:
     type: dynamic
     duration: 180
     time_step: 0.1
-    alpha: -0.1
+    alpha: -0.3
     output_every: 10
     history: [pipe.node3, pipe.node7, pipe.node10, pipe.node19]
     boundary_conditions:

@@ -21,14 +21,45 @@ CorotationalResponse evaluate(const EvaluationContext& c, int e, bool wantTangen
                                      {section.EA, section.EI, section.GJ}, wantTangent);
 }
 
+// I - P: removes from an element's nodal velocities [v1 w1 v2 w2] their rigid-body part.
+Matrix12d deformationProjector(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2) {
+  const Eigen::Vector3d middle = 0.5 * (x1 + x2);
+  const double L2 = (x2 - x1).squaredNorm();
+  Eigen::Matrix<double, 12, 6> R = Eigen::Matrix<double, 12, 6>::Zero();  // rigid modes [V, Omega]
+  const Eigen::Vector3d arm[2] = {x1 - middle, x2 - middle};
+  for (int i = 0; i < 2; ++i) {
+    R.block<3, 3>(6 * i, 0).setIdentity();
+    R.block<3, 3>(6 * i, 3) = -skew(arm[i]);  // v = V + Omega x r
+    R.block<3, 3>(6 * i + 3, 3).setIdentity();
+  }
+  Vector12d w = Vector12d::Ones();
+  w.segment<3>(3).setConstant(L2);
+  w.segment<3>(9).setConstant(L2);
+  const Eigen::Matrix<double, 6, 12> RtW = R.transpose() * w.asDiagonal();
+  const Eigen::Matrix<double, 6, 6> RtWR = RtW * R;
+  return Matrix12d::Identity() - R * RtWR.ldlt().solve(RtW);
+}
+
 }  // namespace
 
 void CorotationalBeam::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
+  const double a1 = c.stiffnessDamping;
   for (int e : c.elements) {
-    const CorotationalResponse r = evaluate(c, e, sink.wantsTangent());
     const BeamElement& element = c.model.elements[e];
-    sink.addPair(element.node[0], element.node[1], r.force,
-                 sink.wantsTangent() ? &r.tangent : nullptr);
+    const int a = element.node[0], b = element.node[1];
+    if (a1 > 0) {
+      const CorotationalResponse r = evaluate(c, e, true);
+      const Matrix12d damping = a1 * r.tangent *
+          deformationProjector(c.configuration.position[a], c.configuration.position[b]);
+      Vector12d v;
+      v << c.configuration.velocity[a], c.configuration.velocity[b];
+      const Vector12d force = r.force + damping * v;
+      const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
+      sink.addPair(a, b, force, sink.wantsTangent() ? &tangent : nullptr);
+    } else {
+      const CorotationalResponse r = evaluate(c, e, sink.wantsTangent());
+      sink.addPair(a, b, r.force, sink.wantsTangent() ? &r.tangent : nullptr);
+    }
     // The axial force resolves the chord x2 - x1 only to 1e-16 of the coordinates: a stiff element
     // far from the origin cannot balance forces below EA/L0 times that (10 ulps for safety).
     const PipeSection& section = c.model.sections[element.section];

@@ -9,6 +9,12 @@ namespace pipelay {
 class CorotationalBeam : public PhysicsModule {
  public:
   std::string name() const override { return "beam"; }
+  // With EvaluationContext::stiffnessDamping a1 > 0 also Rayleigh's f_d = a1 K_t (v - v_rigid):
+  // the tangent stiffness on the element's velocities less their rigid-body part (the least-squares
+  // fit of a translation and a spin, rotations weighted by L^2), so that a tensioned pipe swinging
+  // as a whole is not damped, as it would be by K_t v (K_t turns the axial force of a rigid
+  // rotation). Its tangent is a1 velocityFactor K_t (I - P); the change of K_t and P with the
+  // positions is neglected (it alters Newton's path, not the solution).
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;
   // Rejects states with an element end bent more than kMaxLocalRotation from its chord, or a nodal

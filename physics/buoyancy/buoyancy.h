@@ -24,6 +24,7 @@
 
 #include "module.h"
 #include "parameters.h"
+#include "waves/step_surface.h"
 
 namespace pipelay {
 
@@ -49,9 +50,11 @@ class Buoyancy : public PhysicsModule {
   // "effective tension": the wall tension the beam reports plus q_b h at the element's middle,
   // T_e = T_w + p_e A_o - p_i A_i (Sparks): what a cable-model tool calls the tension.
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;
+  void beginStep(const EvaluationContext& context) override { surface_.prepare(context); }
 
  private:
   BuoyancyOptions options_;
+  StepSurface surface_;  // the surface over each element during a time step
   std::vector<char> lineStart_, lineEnd_;  // per node: first / last node of a line
 };
 

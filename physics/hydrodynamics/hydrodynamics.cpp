@@ -40,14 +40,60 @@ WaterKinematics Hydrodynamics::waterAt(const EvaluationContext& c, const Eigen::
     // Above the local surface the wave field has no water; Morison's wet fraction decides what is
     // wet (over the element's middle), so give every node the water's motion just below its own
     // surface: continuous as nodes cross it.
-    Eigen::Vector3d below = x;
-    below.z() = std::min(x.z(), c.environment.waves->surfaceHeight(x.x(), x.y(), c.time) - 1e-9);
-    const WaveKinematics k = c.environment.waves->kinematics(below, c.time, true);
+    SurfacePoint surface;
+    const WaveKinematics k = c.environment.waves->kinematicsBelowSurface(x, c.time, surface);
     w.velocity = k.velocity;
     w.acceleration = k.acceleration;
     w.velocityGradient = k.velocityGradient;
     w.accelerationGradient = k.accelerationGradient;
   }
+  if (!current_.empty()) {
+    w.velocity += current_.velocityAt(x.z(), c.environment.surfaceLevel);
+    w.velocityGradient += current_.velocityGradientAt(x.z(), c.environment.surfaceLevel);
+  }
+  return w;
+}
+
+void Hydrodynamics::beginStep(const EvaluationContext& c) {
+  stepTime_ = -1;
+  surface_.prepare(c);
+  if (!c.environment.waves || !c.environment.waves->linearisedPerStep()) return;
+  const WaveField& sea = *c.environment.waves;
+  const int nodes = c.model.nodeCount();
+  nodeStart_.assign(nodes, Eigen::Vector3d::Zero());
+  nodeWater_.assign(nodes, WaterKinematics());
+  nodeSurface_.assign(nodes, SurfacePoint());
+  std::vector<char> done(nodes, 0);
+  for (int e : c.elements) {
+    const BeamElement& element = c.model.elements[e];
+    for (int node : element.node) {
+      if (done[node]) continue;
+      done[node] = 1;
+      const Eigen::Vector3d& x = c.configuration.position[node];
+      nodeStart_[node] = x;
+      const WaveKinematics k = sea.kinematicsBelowSurface(x, c.time, nodeSurface_[node]);
+      nodeWater_[node] = {k.velocity, k.acceleration, k.velocityGradient, k.accelerationGradient};
+    }
+  }
+  stepTime_ = c.time;
+}
+
+bool Hydrodynamics::useStepSea(const EvaluationContext& c) const {
+  return c.environment.waves && stepTime_ >= 0 && c.time == stepTime_;
+}
+
+WaterKinematics Hydrodynamics::stepWater(const EvaluationContext& c, int node,
+                                         const Eigen::Vector3d& x) const {
+  // First order about the start point, the node kept just below its (linearised) surface as in
+  // waterAt; the gradients stay those of the start point.
+  const Eigen::Vector3d& x0 = nodeStart_[node];
+  Eigen::Vector3d below = x;
+  below.z() = std::min(x.z(), surfaceNear(nodeSurface_[node], x0, x) - 1e-9);
+  Eigen::Vector3d below0 = x0;
+  below0.z() = std::min(x0.z(), nodeSurface_[node].height - 1e-9);
+  WaterKinematics w = nodeWater_[node];
+  w.velocity += w.velocityGradient * (below - below0);
+  w.acceleration += w.accelerationGradient * (below - below0);
   if (!current_.empty()) {
     w.velocity += current_.velocityAt(x.z(), c.environment.surfaceLevel);
     w.velocityGradient += current_.velocityGradientAt(x.z(), c.environment.surfaceLevel);
@@ -61,9 +107,11 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
   // this the module's main cost).
   std::vector<WaterKinematics> water(c.model.nodeCount());
   std::vector<char> known(c.model.nodeCount(), 0);
+  const bool stepSea = useStepSea(c);
   auto waterOf = [&](int node) -> const WaterKinematics& {
     if (!known[node]) {
-      water[node] = waterAt(c, c.configuration.position[node]);
+      const Eigen::Vector3d& x = c.configuration.position[node];
+      water[node] = stepSea ? stepWater(c, node, x) : waterAt(c, x);
       known[node] = 1;
     }
     return water[node];
@@ -80,9 +128,7 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
     k.dragTangential = dragTangential_;
     // The water surface over the element's middle: the wave's, or still water.
     const Eigen::Vector3d middle = 0.5 * (x1 + x2);
-    const double surface = c.environment.waves
-                               ? c.environment.waves->surfaceHeight(middle.x(), middle.y(), c.time)
-                               : c.environment.surfaceLevel;
+    const double surface = surface_.over(c, e, middle);
     Matrix12d dFdx, dFdv;
     const Vector12d F = elementMorison(
         x1, x2, c.configuration.velocity[a].head<3>(), c.configuration.velocity[b].head<3>(),

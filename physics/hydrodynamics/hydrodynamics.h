@@ -7,6 +7,8 @@
 #include "hydrodynamics/morison.h"
 #include "module.h"
 #include "parameters.h"
+#include "waves/step_surface.h"
+#include "waves/wave_field.h"
 
 namespace pipelay {
 
@@ -15,13 +17,28 @@ class Hydrodynamics : public PhysicsModule {
   Hydrodynamics(const ModuleParameters& parameters, const Model& model);
   std::string name() const override { return "hydrodynamics"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  // With a sea evaluated per step (WaveField::linearisedPerStep): the water's motion at each node
+  // and the surface over each element, at the start configuration and the step's time.
+  void beginStep(const EvaluationContext& context) override;
 
  private:
+  // The water's motion at x from the waves (exact) and the current.
   WaterKinematics waterAt(const EvaluationContext& c, const Eigen::Vector3d& x) const;
+  bool useStepSea(const EvaluationContext& c) const;
+  // Node `node`'s water at x from the step's sea.
+  WaterKinematics stepWater(const EvaluationContext& c, int node, const Eigen::Vector3d& x) const;
 
   double dragNormal_, addedMass_, dragTangential_;
   double diameterOverride_;  // 0: each section's outer diameter
   CurrentProfile current_;
+
+  // The sea of the current step (see beginStep): per node the water's motion at the start point
+  // (wave part only) and the surface over it; the surface over the elements.
+  double stepTime_ = -1;
+  std::vector<Eigen::Vector3d> nodeStart_;
+  std::vector<WaterKinematics> nodeWater_;
+  std::vector<SurfacePoint> nodeSurface_;
+  StepSurface surface_;
 };
 
 }  // namespace pipelay

@@ -76,18 +76,20 @@ NodeContact nodeContact(const Eigen::Vector3d& x, const SeabedSurface& seabed, d
   const D normalForce = -penalty * gap;
   DV force = normalForce * n;
 
-  // Friction from the stick anchor; a direction without friction contributes no gap.
+  // Friction from the stick anchor; a direction without friction contributes no gap. The stick
+  // force is -kappa (mu_a g_a a + mu_l g_l l), kappa = p (the paper's) or F_n / d_m.
   const DV g = xs - DV(anchor);
   const D ga = mu.axial > 0 ? dot(DV(axial), g) : D(0.0);
   const D gl = mu.lateral > 0 ? dot(DV(lateral), g) : D(0.0);
-  const DV stick = (-penalty * mu.axial * ga) * DV(axial) + (-penalty * mu.lateral * gl) * DV(lateral);
+  const D kappa = mu.mobilisation > 0 ? normalForce * (1 / mu.mobilisation) : D(penalty);
+  const DV stick = (-kappa * mu.axial * ga) * DV(axial) + (-kappa * mu.lateral * gl) * DV(lateral);
   const double slide = std::hypot(ga.v, gl.v);
   out.slipGap = ga.v * axial + gl.v * lateral;
-  if (penalty * slide <= normalForce.v) {
-    force = force + stick;  // stick: a spring mu p to the anchor in each direction
+  if (kappa.v * slide <= normalForce.v) {
+    force = force + stick;  // stick: a spring mu kappa to the anchor in each direction
   } else {
     // Slip: the stick force brought back radially (in mu-scaled axes) onto the slip ellipse.
-    const D scaled = penalty * sqrt(ga * ga + gl * gl);
+    const D scaled = kappa * sqrt(ga * ga + gl * gl);
     force = force + (normalForce / scaled) * stick;
     out.slipping = true;
     out.slipGap *= normalForce.v / scaled.v;
@@ -109,6 +111,7 @@ Seabed::Seabed(const ModuleParameters& p, const Model& model, const Environment&
       lateral_(model.nodeCount()) {
   mu_.axial = p.number("axial_friction");
   mu_.lateral = p.number("lateral_friction");
+  if (p.has("mobilisation_distance")) mu_.mobilisation = p.number("mobilisation_distance");
   const bool plane = p.has("plane_point") || p.has("plane_normal");
   const bool profile = p.has("profile_distance") || p.has("profile_depth");
   if (plane && profile)

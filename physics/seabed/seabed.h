@@ -11,6 +11,12 @@
 //    stick anchor, split along the pipe's axis on the seabed and across it; the stick stiffness
 //    is mu * penalty per direction (the paper's), and slip starts on the ellipse
 //    (f_a / mu_a)^2 + (f_l / mu_l)^2 = F_n^2 (Coulomb's circle when mu_a = mu_l).
+//  - Or, with `mobilisation_distance` d_m, the stick stiffness is mu * F_n / d_m: friction is fully
+//    mobilised after a tangential displacement d_m whatever the normal force (the way soil data is
+//    given). Why it matters: Newton cycles on a stick-slip law whose stick stiffness exceeds the
+//    rest of the node's tangent (in a time step mostly its inertia, m / (beta dt^2) ~ 4e5 N/m in
+//    the dynamic J-lay): from one slip side it lands on the other, mu F_n / k apart. The paper's
+//    mu p (5e7 N/m) is such a case; d_m of a few mm keeps the stick stiffness below the inertia.
 //  - Anchors are history: they move only when a step is accepted (commit), so a rejected, cut-back
 //    step starts again from the same anchors.
 #pragma once
@@ -48,6 +54,7 @@ class SeabedSurface {
 
 struct FrictionCoefficients {
   double axial = 0, lateral = 0;
+  double mobilisation = 0;  // m; 0: the paper's stick stiffness mu * penalty
 };
 
 // What one node meets: the force on it (external) and its derivative w.r.t. its position.

@@ -179,6 +179,8 @@ std::vector<WaveComponent> discretiseSpectrum(const WaveSpectrum& spectrum,
 WaveField::WaveField(const WaterColumn& water, std::vector<WaveComponent> components)
     : water_(water), components_(std::move(components)) {
   if (!(water_.depth > 0)) throw std::invalid_argument("waves: water depth must be positive");
+  for (const WaveComponent& c : components_)
+    heading_.emplace_back(std::cos(c.direction), std::sin(c.direction));
   for (const WaveComponent& c : components_) {
     if (!(c.frequency > 0) || !(c.waveNumber > 0)) {
       throw std::invalid_argument("waves: every component needs a positive frequency and wave number");
@@ -204,26 +206,72 @@ RampFactor seaRamp(double duration, double t) {
   return {0.5 * (1 - std::cos(w * t)), 0.5 * w * std::sin(w * t), 0.5 * w * w * std::cos(w * t)};
 }
 
-double WaveField::elevation(double x, double y, double t) const {
-  double eta = 0;
-  for (const WaveComponent& c : components_) {
-    const double xbar = x * std::cos(c.direction) + y * std::sin(c.direction);
-    eta += c.amplitude * std::cos(c.frequency * t - c.waveNumber * xbar + c.phase);
+void WaveField::phases(double x, double y, double t, Phases& out) const {
+  out.cos.resize(components_.size());
+  out.sin.resize(components_.size());
+  for (size_t i = 0; i < components_.size(); ++i) {
+    const WaveComponent& c = components_[i];
+    const double theta =
+        c.frequency * t - c.waveNumber * (x * heading_[i].x() + y * heading_[i].y()) + c.phase;
+    out.cos[i] = std::cos(theta);
+    out.sin[i] = std::sin(theta);
   }
-  return seaRamp(ramp_, t).value * eta;
+}
+
+SurfacePoint WaveField::surfaceFrom(const Phases& p, double t) const {
+  SurfacePoint out;
+  for (size_t i = 0; i < components_.size(); ++i) {
+    const WaveComponent& c = components_[i];
+    out.height += c.amplitude * p.cos[i];
+    // d(theta)/dx = -k cos(mu), so d(a cos theta)/dx = a k cos(mu) sin(theta).
+    out.slope += (c.amplitude * c.waveNumber * p.sin[i]) * heading_[i];
+  }
+  const double r = seaRamp(ramp_, t).value;
+  out.height = water_.surfaceLevel + r * out.height;
+  out.slope *= r;
+  return out;
+}
+
+double WaveField::elevation(double x, double y, double t) const {
+  Phases p;
+  phases(x, y, t, p);
+  return surfaceFrom(p, t).height - water_.surfaceLevel;
 }
 
 double WaveField::surfaceHeight(double x, double y, double t) const {
   return water_.surfaceLevel + elevation(x, y, t);
 }
 
+SurfacePoint WaveField::surface(double x, double y, double t) const {
+  Phases p;
+  phases(x, y, t, p);
+  return surfaceFrom(p, t);
+}
+
 WaveKinematics WaveField::kinematics(const Eigen::Vector3d& point, double t, bool gradients) const {
+  if (components_.empty()) return {};
+  Phases p;
+  phases(point.x(), point.y(), t, p);
+  // Air above the instantaneous surface (see the header).
+  if (point.z() > water_.surfaceLevel && point.z() > surfaceFrom(p, t).height) return {};
+  return kinematicsFrom(point.z(), p, t, gradients);
+}
+
+WaveKinematics WaveField::kinematicsBelowSurface(const Eigen::Vector3d& point, double t,
+                                                 SurfacePoint& surface) const {
+  Phases p;
+  phases(point.x(), point.y(), t, p);
+  surface = surfaceFrom(p, t);
+  if (components_.empty()) return {};
+  return kinematicsFrom(std::min(point.z(), surface.height - 1e-9), p, t, true);
+}
+
+WaveKinematics WaveField::kinematicsFrom(double height, const Phases& phase, double t,
+                                         bool gradients) const {
   WaveKinematics out;
-  if (components_.empty()) return out;
-  double z = point.z() - water_.surfaceLevel;
-  // Air above the instantaneous surface; constant stretching between the still-water level and the
-  // surface; the seabed's value below the seabed (see the header).
-  if (z > 0 && z > elevation(point.x(), point.y(), t)) return out;
+  double z = height - water_.surfaceLevel;
+  // Constant stretching between the still-water level and the surface; the seabed's value below
+  // the seabed (see the header).
   bool clamped = false;
   if (z > 0) {
     z = 0;
@@ -233,20 +281,19 @@ WaveKinematics WaveField::kinematics(const Eigen::Vector3d& point, double t, boo
     clamped = true;
   }
   const double zSlope = clamped ? 0.0 : 1.0;  // the profiles do not change with z where clamped
-  for (const WaveComponent& c : components_) {
-    const double cm = std::cos(c.direction), sm = std::sin(c.direction);
-    const double theta = c.frequency * t - c.waveNumber * (point.x() * cm + point.y() * sm) + c.phase;
-    const double ct = std::cos(theta), st = std::sin(theta);
+  const Eigen::Vector3d zHat = Eigen::Vector3d::UnitZ();
+  for (size_t i = 0; i < components_.size(); ++i) {
+    const WaveComponent& c = components_[i];
+    const double ct = phase.cos[i], st = phase.sin[i];
     const DepthProfile p = depthProfile(c.waveNumber, z, water_);
     const double aw = c.amplitude * c.frequency, aw2 = aw * c.frequency, k = c.waveNumber;
-    const Eigen::Vector3d d(cm, sm, 0);
+    const Eigen::Vector3d d(heading_[i].x(), heading_[i].y(), 0);
     out.velocity += aw * p.c * ct * d;
     out.velocity.z() -= aw * p.s * st;
     out.acceleration -= aw2 * p.c * st * d;
     out.acceleration.z() -= aw2 * p.s * ct;
     if (!gradients) continue;
     // d(theta)/dx_j = -k d_j horizontally; dC/dz = k S and dS/dz = k C.
-    const Eigen::Vector3d zHat = Eigen::Vector3d::UnitZ();
     Eigen::Matrix3d gu = aw * k * p.c * st * d * d.transpose();
     gu += aw * k * p.s * ct * (zHat * d.transpose() + zSlope * d * zHat.transpose());
     gu(2, 2) -= zSlope * aw * k * p.c * st;

@@ -108,6 +108,13 @@ struct WaveKinematics {
   Eigen::Matrix3d accelerationGradient = Eigen::Matrix3d::Zero();
 };
 
+// The instantaneous surface at a horizontal position: its height (global z) and slope d(height)/dx,
+// d(height)/dy.
+struct SurfacePoint {
+  double height = 0;
+  Eigen::Vector2d slope = Eigen::Vector2d::Zero();
+};
+
 class WaveSpectrum {
  public:
   // The paper's Pierson-Moskowitz spectrum: significant wave height hs (m), mean zero-up-crossing
@@ -162,9 +169,16 @@ class WaveField {
   double elevation(double x, double y, double t) const;
   // z of the instantaneous surface: surfaceLevel + eta.
   double surfaceHeight(double x, double y, double t) const;
+  // The surface's height and slope at (x, y), time t.
+  SurfacePoint surface(double x, double y, double t) const;
   // Velocity and local acceleration at a global point (z global: the still-water level is
   // water().surfaceLevel); gradients only when asked (they cost as much again).
   WaveKinematics kinematics(const Eigen::Vector3d& point, double t, bool gradients = false) const;
+  // The water's motion (with gradients) just below the surface when the point is above it (its z
+  // brought to the surface; hydrodynamics' choice for nodes in air), and the surface over the
+  // point, in one pass over the components.
+  WaveKinematics kinematicsBelowSurface(const Eigen::Vector3d& point, double t,
+                                        SurfacePoint& surface) const;
   Eigen::Vector3d velocity(const Eigen::Vector3d& point, double t) const;
   Eigen::Vector3d acceleration(const Eigen::Vector3d& point, double t) const;
 
@@ -174,14 +188,32 @@ class WaveField {
   void setRamp(double seconds) { ramp_ = seconds; }
   double ramp() const { return ramp_; }
 
+  // How the modules that read the sea evaluate it within a time step: true (the default), once
+  // per step at the step's start configuration, then to first order in each point's motion
+  // during the step (a Taylor expansion with the gradients: the error is of order (k dx)^2, k the
+  // wave number, dx the motion within one step: 1e-4 for the paper's J-lay); false, at every
+  // Newton iterate (every component at every point: ~100 times the cost of a Morison element).
+  void setLinearisedPerStep(bool perStep) { linearisedPerStep_ = perStep; }
+  bool linearisedPerStep() const { return linearisedPerStep_; }
+
   const WaterColumn& water() const { return water_; }
   const std::vector<WaveComponent>& components() const { return components_; }
   bool calm() const { return components_.empty(); }
 
  private:
+  // cos and sin of each component's phase theta_i at a horizontal position and time.
+  struct Phases {
+    std::vector<double> cos, sin;
+  };
+  void phases(double x, double y, double t, Phases& out) const;
+  SurfacePoint surfaceFrom(const Phases& phases, double t) const;
+  WaveKinematics kinematicsFrom(double z, const Phases& phases, double t, bool gradients) const;
+
   WaterColumn water_;
   std::vector<WaveComponent> components_;
+  std::vector<Eigen::Vector2d> heading_;  // (cos mu_i, sin mu_i)
   double ramp_ = 0;  // s; 0: no ramp
+  bool linearisedPerStep_ = true;
 };
 
 }  // namespace pipelay

@@ -31,6 +31,7 @@ Waves::Waves(const ModuleParameters& p, const Environment& environment) {
     field_ = WaveField::regular(water, needed(p, "height", type), needed(p, "period", type),
                                 direction, p.number("phase") * kPi / 180);
     field_.setRamp(p.number("ramp"));
+    field_.setLinearisedPerStep(p.string("kinematics") == "per_step");
     return;
   }
   SpectrumDiscretisation d;
@@ -45,6 +46,7 @@ Waves::Waves(const ModuleParameters& p, const Environment& environment) {
           : WaveSpectrum::jonswap(needed(p, "hs", type), needed(p, "tp", type), p.number("gamma"));
   field_ = WaveField::irregular(water, spectrum, d, direction);
   field_.setRamp(p.number("ramp"));
+  field_.setLinearisedPerStep(p.string("kinematics") == "per_step");
 }
 
 }  // namespace pipelay

@@ -286,10 +286,11 @@ void StageRunner::finishStage(const StageSpec& stage, std::map<LoadKey, Vector6d
   stageLines_.push_back({"stage " + stage.name + " newton iterations", double(iterations), ""});
 }
 
-void StageRunner::recordHistory(const StageSpec& stage, StageWriter* writer) {
+void StageRunner::recordHistory(const StageSpec& stage, const std::vector<double>& force,
+                                StageWriter* writer) {
   // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
   std::vector<SummaryLine> figures;
-  problem_.addSummary(configuration_, problem_.reactions(configuration_), figures);
+  problem_.addSummary(configuration_, problem_.reactions(configuration_, &force), figures);
   std::vector<std::string> names;
   std::vector<double> values;
   for (const SummaryLine& f : figures) {
@@ -322,17 +323,14 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   TimeStep step;
   step.alpha = stage.alpha;
   problem_.setTimeStep(nullptr);
+  problem_.setDynamics(stage.consistentMass, stage.rayleighMass, stage.rayleighStiffness);
   const auto constraints0 = constraintsAt(stageGoals, 0.0, t0, true);
   problem_.setStep(configuration_, 1.0, constraints0, loadsAt(loads_, target, 0.0));
   step.previousForce = problem_.force(configuration_);
   const std::vector<double> f0 = allGather(step.previousForce);
   std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
   for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
-  for (int n = 0; n < model_.nodeCount(); ++n)
-    for (int i = 0; i < 6; ++i) {
-      const double m = problem_.mass()[n][i];
-      configuration_.acceleration[n][i] = prescribed[n][i] || m <= 0 ? 0.0 : -f0[6 * n + i] / m;
-    }
+  configuration_.acceleration = problem_.accelerations(f0, prescribed);
   problem_.setTimeStep(&step);
 
   double t = 0, dt = stage.timeStep;
@@ -377,7 +375,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     configuration_ = std::move(next);
     problem_.commit(configuration_);
     if (options.onStep) options.onStep(configuration_);
-    step.previousForce = problem_.force(configuration_);
+    step.previousForce = problem_.endForce(x, configuration_);
     t += h;
     ++steps;
     iterations += static_cast<int>(report.iterations.size());
@@ -385,9 +383,10 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     if (cutBacks > 0) dt = std::min(stage.timeStep, 2 * dt);  // grow back after a success
     cutBacks = 0;
     const bool last = t >= stage.duration * (1 - 1e-12);
-    recordHistory(stage, writer.get());  // on every rank: the figures need the reactions
+    // On every rank: the figures need the reactions.
+    recordHistory(stage, step.previousForce, writer.get());
     if (steps % stage.outputEvery == 0 || last) {
-      reactions_ = problem_.reactions(configuration_);
+      reactions_ = problem_.reactions(configuration_, &step.previousForce);
       if (writer) {
         ScopedTimer timer(timers_, "output");
         writer->writeFrame(configuration_.time, model_, configuration_,
@@ -399,6 +398,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
                   report.iterations.size());
   }
   problem_.setTimeStep(nullptr);
+  problem_.setDynamics(false, 0, 0);
   finishStage(stage, target, steps, iterations, writer.get());
 }
 

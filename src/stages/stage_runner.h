@@ -55,8 +55,9 @@ class StageRunner {
   StageSetup beginStage(const StageSpec& stage, int index, const RunOptions& options);
   void runStatic(const StageSpec& stage, int index, const RunOptions& options);
   void runDynamic(const StageSpec& stage, int index, const RunOptions& options);
-  // One row of a dynamic stage's history.csv at the current state. Collective (reactions).
-  void recordHistory(const StageSpec& stage, StageWriter* writer);
+  // One row of a dynamic stage's history.csv at the current state, whose F (owned rows) is
+  // `force`. Collective (reactions).
+  void recordHistory(const StageSpec& stage, const std::vector<double>& force, StageWriter* writer);
   // The nodal loads a stage ramps to (summed per node and kind).
   std::map<LoadKey, Vector6d> stageLoads(const StageSpec& stage) const;
   // Accepts a converged increment unless a module rejects the state it leads to; returns that

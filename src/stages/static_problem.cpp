@@ -1,5 +1,6 @@
 #include "stages/static_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -7,17 +8,27 @@
 
 namespace pipelay {
 
-std::vector<Vector6d> lumpedMass(const Model& model) {
-  std::vector<Vector6d> mass(model.nodeCount(), Vector6d::Zero());
+std::vector<ElementMass> elementMasses(const Model& model, bool consistent) {
+  std::vector<ElementMass> out;
   for (const BeamElement& e : model.elements) {
     const PipeSection& s = model.sections[e.section];
-    const double m = s.totalMassPerLength() * e.restLength / 2;
+    const double m = s.totalMassPerLength() * e.restLength;
     // rho I per metre about a diameter, with the wall's density (derived from mass_per_length
     // so that an override carries over).
     const double ro = 0.5 * s.outerDiameter, ri = ro - s.wallThickness;
     const double I = 0.25 * 3.14159265358979323846 * (ro * ro * ro * ro - ri * ri * ri * ri);
     const double j = s.wallArea() > 0 ? s.massPerLength / s.wallArea() * I * e.restLength / 2 : 0;
-    for (int node : e.node) mass[node] += (Vector6d() << m, m, m, j, j, j).finished();
+    out.push_back(consistent ? ElementMass{m / 3, m / 6, j} : ElementMass{m / 2, 0, j});
+  }
+  return out;
+}
+
+std::vector<Vector6d> lumpedMass(const Model& model) {
+  std::vector<Vector6d> mass(model.nodeCount(), Vector6d::Zero());
+  const std::vector<ElementMass> elements = elementMasses(model, false);
+  for (int e = 0; e < model.elementCount(); ++e) {
+    const ElementMass& m = elements[e];
+    for (int node : model.elements[e].node) mass[node] += (Vector6d() << m.d, m.d, m.d, m.j, m.j, m.j).finished();
   }
   return mass;
 }
@@ -27,7 +38,7 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const DofMap& map, Timers& timers)
     : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
       assembler_(map), rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()),
-      allElements_(model.elementCount()), mass_(lumpedMass(model)) {
+      allElements_(model.elementCount()), elementMass_(elementMasses(model, false)) {
   for (int e = 0; e < model.elementCount(); ++e) allElements_[e] = e;
 }
 
@@ -38,6 +49,12 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   moduleLoadFactor_ = moduleLoadFactor;
   constraints_ = std::move(constraints);
   loads_ = std::move(loads);
+  const EvaluationContext context{model_, start_, environment_, map_.localElements,
+                                  moduleLoadFactor_, 0.0, stepTime()};
+  for (const auto& module : modules_) {
+    ScopedTimer timer(timers_, "module " + module->name());
+    module->beginStep(context);
+  }
 }
 
 std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* predictor) const {
@@ -78,12 +95,13 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   const double velocityFactor =
       timeStep_ ? timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt) : 0.0;
   const EvaluationContext context{model_, trial, environment_, map_.localElements,
-                                  moduleLoadFactor_, velocityFactor,
-                                  timeStep_ ? timeStep_->time : 0.0};
+                                  moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
   for (const auto& module : modules_) {
     ScopedTimer timer(timers_, "module " + module->name());
     module->addContributions(context, assembler_);
   }
+  if (massDamping_ > 0)
+    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
   // Nodal loads: the residual carries -F_ext. A follower load turns with the node,
   // F = R R_ref^-1 F0, whose derivative with respect to a spin w is -~F w; the residual's is +~F.
   for (const NodalLoad& load : loads_) {
@@ -115,30 +133,85 @@ void StaticProblem::newmarkRates(const std::vector<double>& increment, Configura
             start_.acceleration[n], end.velocity[n], end.acceleration[n]);
 }
 
+void StaticProblem::setDynamics(bool consistentMass, double a0, double a1) {
+  elementMass_ = elementMasses(model_, consistentMass);
+  massDamping_ = a0;
+  stiffnessDamping_ = a1;
+}
+
+void StaticProblem::addMassTimes(const std::vector<Vector6d>& rate, double scale,
+                                 double tangentScale, double* residual, double* jacobian) const {
+  const BlockGraph& g = map_.graph;
+  for (int e : map_.localElements) {
+    const ElementMass& m = elementMass_[e];
+    const BeamElement& element = model_.elements[e];
+    for (int i = 0; i < 2; ++i) {
+      const int node = element.node[i], other = element.node[1 - i];
+      const int r = map_.ownedIndex[node];
+      if (r < 0) continue;
+      Eigen::Map<Vector6d> row(residual + 6 * r);
+      row.head<3>() += scale * (m.d * rate[node].head<3>() + m.c * rate[other].head<3>());
+      row.tail<3>() += scale * m.j * rate[node].tail<3>();
+      if (!jacobian) continue;
+      const int self = map_.blockOf(r, map_.overlapIndex[node]);
+      for (int k = 0; k < 6; ++k) jacobian[g.valueIndex(r, k, self, k)] += tangentScale * (k < 3 ? m.d : m.j);
+      if (m.c == 0) continue;
+      const int coupled = map_.blockOf(r, map_.overlapIndex[other]);
+      for (int k = 0; k < 3; ++k) jacobian[g.valueIndex(r, k, coupled, k)] += tangentScale * m.c;
+    }
+  }
+}
+
 void StaticProblem::addInertia(double* residual, double* jacobian) const {
   const BlockGraph& g = map_.graph;
   const double alpha = timeStep_->alpha;
   const double massFactor = 1.0 / (timeStep_->beta() * timeStep_->dt * timeStep_->dt);
+  for (int i = 0; i < kDofPerNode * g.ownedCount(); ++i)
+    residual[i] = (1 + alpha) * residual[i] - alpha * timeStep_->previousForce[i];
+  if (jacobian)
+    for (int i = 0; i < 36 * g.blockCount(); ++i) jacobian[i] *= 1 + alpha;
+  addMassTimes(trial_.acceleration, 1.0, massFactor, residual, jacobian);
   // Modules' added mass (hydrodynamics), a full 3x3 block on the translations of a node.
   const std::vector<Eigen::Matrix3d>& added = assembler_.addedMass();
+  if (added.empty()) return;
   for (int r = 0; r < g.ownedCount(); ++r) {
     const int n = static_cast<int>(g.ownedNodes[r]);
-    Vector6d inertia = mass_[n].cwiseProduct(trial_.acceleration[n]);
-    if (!added.empty()) inertia.head<3>() += added[r] * trial_.acceleration[n].head<3>();
-    for (int i = 0; i < 6; ++i)
-      residual[6 * r + i] = (1 + alpha) * residual[6 * r + i] -
-                            alpha * timeStep_->previousForce[6 * r + i] + inertia[i];
-  }
-  if (!jacobian) return;
-  for (int i = 0; i < 36 * g.blockCount(); ++i) jacobian[i] *= 1 + alpha;
-  for (int r = 0; r < g.ownedCount(); ++r) {
+    Eigen::Map<Eigen::Vector3d>(residual + 6 * r) += added[r] * trial_.acceleration[n].head<3>();
+    if (!jacobian) continue;
     const int self = map_.blockOf(r, r);  // owned nodes come first in the overlap
-    const int n = static_cast<int>(g.ownedNodes[r]);
-    for (int i = 0; i < 6; ++i) jacobian[g.valueIndex(r, i, self, i)] += massFactor * mass_[n][i];
-    if (added.empty()) continue;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) jacobian[g.valueIndex(r, i, self, j)] += massFactor * added[r](i, j);
   }
+}
+
+std::vector<Vector6d> StaticProblem::accelerations(
+    const std::vector<double>& force, const std::vector<std::array<bool, 6>>& prescribed) const {
+  // Jacobi iterations on M a = -F: exact in one sweep for a lumped M; the consistent one has
+  // diagonal dominance 2 (c = d / 2 on at most two neighbours), so each sweep gains a factor 2:
+  // 60 sweeps reach round-off. The whole model on every rank: the same answer everywhere.
+  const int nodes = model_.nodeCount();
+  std::vector<Vector6d> diagonal(nodes, Vector6d::Zero()), a(nodes, Vector6d::Zero());
+  for (int e = 0; e < model_.elementCount(); ++e) {
+    const ElementMass& m = elementMass_[e];
+    for (int node : model_.elements[e].node)
+      diagonal[node] += (Vector6d() << m.d, m.d, m.d, m.j, m.j, m.j).finished();
+  }
+  const bool coupled = std::any_of(elementMass_.begin(), elementMass_.end(),
+                                   [](const ElementMass& m) { return m.c != 0; });
+  for (int sweep = 0; sweep < (coupled ? 60 : 1); ++sweep) {
+    std::vector<Vector6d> offDiagonal(nodes, Vector6d::Zero());
+    for (int e = 0; e < model_.elementCount(); ++e)
+      for (int i = 0; i < 2; ++i) {
+        const int node = model_.elements[e].node[i], other = model_.elements[e].node[1 - i];
+        offDiagonal[node].head<3>() += elementMass_[e].c * a[other].head<3>();
+      }
+    for (int n = 0; n < nodes; ++n)
+      for (int i = 0; i < 6; ++i)
+        a[n][i] = prescribed[n][i] || diagonal[n][i] <= 0
+                      ? 0.0
+                      : (-force[6 * n + i] - offDiagonal[n][i]) / diagonal[n][i];
+  }
+  return a;
 }
 
 std::vector<double> StaticProblem::force(const Configuration& configuration) {
@@ -165,7 +238,12 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
   } catch (const std::domain_error&) {
     return false;  // an element left its range: the iterate is unusable
   }
-  if (timeStep_) addInertia(residual, jacobian);
+  if (timeStep_) {
+    const int owned = kDofPerNode * g.ownedCount();
+    lastIncrement_.assign(x, x + owned);  // owned nodes come first in the overlap
+    lastForce_.assign(residual, residual + owned);
+    addInertia(residual, jacobian);
+  }
 
   // Prescribed DOF: replace their equations by "increment = prescribed value".
   for (const NodalConstraint& c : constraints_) {
@@ -187,15 +265,21 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
   return true;
 }
 
-std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuration) {
-  std::vector<double> residual = force(configuration);
+std::vector<double> StaticProblem::endForce(const std::vector<double>& solution,
+                                            const Configuration& end) {
+  if (timeStep_ && solution == lastIncrement_) return lastForce_;
+  return force(end);
+}
+
+std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuration,
+                                               const std::vector<double>* force) {
+  std::vector<double> residual = force ? *force : this->force(configuration);
   if (timeStep_) {  // what the support holds includes the inertia of its node
+    addMassTimes(configuration.acceleration, 1.0, 0.0, residual.data(), nullptr);
     const std::vector<Eigen::Matrix3d>& added = assembler_.addedMass();
-    for (int r = 0; r < map_.graph.ownedCount(); ++r) {
+    for (int r = 0; r < map_.graph.ownedCount() && !added.empty(); ++r) {
       const int n = static_cast<int>(map_.graph.ownedNodes[r]);
-      Eigen::Map<Vector6d> row(residual.data() + 6 * r);
-      row += mass_[n].cwiseProduct(configuration.acceleration[n]);
-      if (!added.empty()) row.head<3>() += added[r] * configuration.acceleration[n].head<3>();
+      Eigen::Map<Eigen::Vector3d>(residual.data() + 6 * r) += added[r] * configuration.acceleration[n].head<3>();
     }
   }
   std::vector<double> owned(residual.size(), 0.0);

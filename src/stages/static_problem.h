@@ -47,9 +47,18 @@ struct TimeStep {
   std::vector<double> previousForce;  // F(x_n, v_n) on the owned rows, 6 per owned node
 };
 
-// Lumped mass per node, [m m m j j j]: half of each adjacent element's wall and contents mass, and
-// the rotary inertia of its wall about a diameter, rho I L/2, taken about every axis (isotropic,
-// so no gyroscopic term; torsional inertia, twice that, matters little for a laid pipe).
+// The pipe's mass matrix, element by element: on the translations of an element's two nodes
+// [[d I, c I], [c I, d I]], with d = m L / 2, c = 0 lumped and d = m L / 3, c = m L / 6 consistent
+// (linear interpolation of the velocity; m the wall's and contents' mass per metre); on each end's
+// rotations j I, j = rho I L / 2, the wall's inertia about a diameter taken about every axis
+// (isotropic and lumped either way: no gyroscopic term; the torsional inertia, twice that,
+// matters little for a laid pipe). Constant: translations are global, and an isotropic rotary
+// inertia does not turn with the triads.
+struct ElementMass {
+  double d = 0, c = 0, j = 0;
+};
+std::vector<ElementMass> elementMasses(const Model& model, bool consistent);
+// The lumped mass per node, [m m m j j j].
 std::vector<Vector6d> lumpedMass(const Model& model);
 
 class StaticProblem : public NonlinearProblem {
@@ -64,18 +73,28 @@ class StaticProblem : public NonlinearProblem {
   // Displacement and rotation vector of every owned node at the step's start, from the reference.
   void startDisplacement(double* owned) const override;
 
-  // The step to solve next: from `start`, modules' loads at `moduleLoadFactor`.
+  // The step to solve next: from `start`, modules' loads at `moduleLoadFactor`. Lets every module
+  // prepare the step (PhysicsModule::beginStep); call setTimeStep first.
   void setStep(const Configuration& start, double moduleLoadFactor,
                std::vector<NodalConstraint> constraints, std::vector<NodalLoad> loads);
-  const std::vector<Vector6d>& mass() const { return mass_; }
   // Makes the next steps time steps (null: static steps). The step's start configuration carries
   // the velocities and accelerations at t_n.
   void setTimeStep(const TimeStep* step) { timeStep_ = step; }
+  // The mass matrix and Rayleigh damping C = a0 M + a1 K of the dynamic stage to come. The damping
+  // joins F (it acts at the trial velocities; statics has none).
+  void setDynamics(bool consistentMass, double a0, double a1);
+  // Accelerations with M a = -F on the DOF not prescribed (zero on those), F: 6 per global node.
+  std::vector<Vector6d> accelerations(const std::vector<double>& force,
+                                      const std::vector<std::array<bool, 6>>& prescribed) const;
   // Velocities and accelerations at the end of a time step, for the given increment (6 per global
   // node), by Newmark.
   void newmarkRates(const std::vector<double>& increment, Configuration& end) const;
   // F = F_int - F_ext (modules and nodal loads, no inertia) on the owned rows at a configuration.
   std::vector<double> force(const Configuration& configuration);
+  // F at the end of a time step: the last evaluation's F when that evaluation was at `solution`
+  // (the solver's final iterate, owned rows; the solver's last evaluation is its convergence
+  // check there), otherwise force(end). Saves one evaluation per step.
+  std::vector<double> endForce(const std::vector<double>& solution, const Configuration& end);
   // The initial iterate of the step (owned rows): prescribed increments in place; elsewhere the
   // predictor (6 per global node) when given, zero otherwise.
   std::vector<double> initialIncrement(const std::vector<double>* predictor) const;
@@ -85,7 +104,9 @@ class StaticProblem : public NonlinearProblem {
   Configuration applyIncrement(const std::vector<double>& increment) const;
   // Support reactions (force, moment) per global node at a configuration: the residual of the
   // equations of the prescribed DOF, zero elsewhere. Collective.
-  std::vector<Vector6d> reactions(const Configuration& configuration);
+  // `force`: F at that configuration when the caller has it (owned rows).
+  std::vector<Vector6d> reactions(const Configuration& configuration,
+                                  const std::vector<double>* force = nullptr);
   // Lets every module's history move on to an accepted configuration.
   void commit(const Configuration& configuration);
   // Every module's summary figures at a configuration.
@@ -99,9 +120,16 @@ class StaticProblem : public NonlinearProblem {
   // Adds the HHT terms to an assembled F and K: (1 + alpha) F - alpha F_n + M a, and the tangent
   // (1 + alpha) K + M / (beta dt^2).
   void addInertia(double* residual, double* jacobian) const;
+  // Adds scale * M r to the owned rows of residual and tangentScale * M to the jacobian (when not
+  // null), r: a rate per global node (velocities or accelerations). Without the T(theta) column
+  // map: Newmark's rates are linear in the increments themselves.
+  void addMassTimes(const std::vector<Vector6d>& rate, double scale, double tangentScale,
+                    double* residual, double* jacobian) const;
   // Newmark's acceleration and velocity at t_n+1 of one node from its increment d.
   void newmark(const Vector6d& d, const Vector6d& v0, const Vector6d& a0, Vector6d& v,
                Vector6d& a) const;
+  // The time the step solves for: t_n+1 of a time step, the start's time otherwise.
+  double stepTime() const { return timeStep_ ? timeStep_->time : start_.time; }
 
   const Model& model_;
   const Environment& environment_;
@@ -117,7 +145,10 @@ class StaticProblem : public NonlinearProblem {
   std::vector<Eigen::Matrix3d> rotationTangent_;  // per overlap node
   std::vector<int> allElements_;  // 0 .. n-1: results, commits and summaries see the whole model
   const TimeStep* timeStep_ = nullptr;
-  std::vector<Vector6d> mass_;  // lumped, per node
+  std::vector<ElementMass> elementMass_;
+  double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
+  // The last evaluation in a time step: its increment and F (owned rows).
+  std::vector<double> lastIncrement_, lastForce_;
 };
 
 }  // namespace pipelay

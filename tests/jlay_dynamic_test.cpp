@@ -1,0 +1,104 @@
+// The paper's dynamic J-lay (Section 8.5, inputs/paper/jlay_dynamic_8_5.yaml): the encounter-angle
+// check against mirror symmetry, and the run's numerical health over the whole 180 s.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "io/scene_reader.h"
+#include "model/build_model.h"
+#include "stages/stage_runner.h"
+
+namespace pipelay {
+namespace {
+
+const std::string kScene = std::string(PIPELAY_SOURCE_DIR) + "/inputs/paper/jlay_dynamic_8_5.yaml";
+
+std::string sceneText() {
+  std::ifstream in(kScene);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+struct LayRun {
+  std::vector<Configuration> states;  // after every time step
+  std::vector<SolveReport> reports;
+  std::vector<Eigen::Vector3d> reference;
+};
+
+LayRun run(const std::string& text) {
+  const Scene scene = parseScene(text, kScene);
+  const Model model = buildModel(scene);
+  Timers timers;
+  StageRunner runner(scene, model, timers);
+  LayRun out;
+  RunOptions options;
+  options.quiet = true;
+  options.onStep = [&](const Configuration& c) {
+    if (c.time > 0) out.states.push_back(c);
+  };
+  runner.run(options);
+  out.reports = runner.solveReports();
+  out.reference = model.referencePosition;
+  return out;
+}
+
+TEST(JLayDynamic, SeaFromTheMirrorHeadingMirrorsTheLateralMotion) {
+  // 110 and 250 degrees are mirror images about the lay direction x (the box hull's RAOs are
+  // symmetric, the pipe lies in the x-z plane): u_y must change sign, u_x and u_z stay, at every
+  // node and step: the paper's check that the lateral drift reverses, made exact. 40 s is past
+  // the 20 s ramp, long enough for the touchdown zone to slide sideways.
+  std::string text = replaced(sceneText(), "duration: 180", "duration: 40");
+  const LayRun a = run(text);
+  const LayRun b = run(replaced(text, "direction: 110", "direction: 250"));
+  ASSERT_EQ(a.states.size(), 400u);
+  ASSERT_EQ(b.states.size(), a.states.size());
+  double worst = 0, lateral = 0;
+  for (size_t k = 0; k < a.states.size(); ++k)
+    for (size_t n = 0; n < a.reference.size(); ++n) {
+      const Eigen::Vector3d& p = a.states[k].position[n];
+      const Eigen::Vector3d& q = b.states[k].position[n];
+      worst = std::max({worst, std::abs(p.x() - q.x()), std::abs(p.y() + q.y()),
+                        std::abs(p.z() - q.z())});
+      lateral = std::max(lateral, std::abs(p.y()));
+    }
+  // Round-off only (the solve is not bit-for-bit symmetric): 1e-6 m against metres of motion.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(lateral, 0.1);  // there is lateral motion to mirror
+}
+
+TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
+  const LayRun r = run(sceneText());
+  ASSERT_EQ(r.states.size(), 1800u);  // no step failed for good
+  // Newton on every step of the lay stage (the last 1800 reports): few iterations, quadratic
+  // finish; the paper needs 2-3 per step.
+  int total = 0, most = 0;
+  for (size_t k = r.reports.size() - 1800; k < r.reports.size(); ++k) {
+    const int n = static_cast<int>(r.reports[k].iterations.size());
+    total += n;
+    most = std::max(most, n);
+  }
+  EXPECT_LT(total / 1800.0, 3.5);
+  EXPECT_LE(most, 8);
+  // Node A (3, 30 m from the anchored end) rests on the seabed throughout: its axis stays within
+  // 1 mm of the resting height (the penalty sinks it by its weight / 1e8 N/m, micrometres). With
+  // alpha = -0.1 it bounces up to a metre (see the scene's notes).
+  const double rest = r.states.front().position[3].z();
+  double lift = 0;
+  for (const Configuration& c : r.states) lift = std::max(lift, std::abs(c.position[3].z() - rest));
+  EXPECT_LT(lift, 1e-3);
+  for (const Configuration& c : r.states)
+    for (const Eigen::Vector3d& x : c.position) ASSERT_TRUE(x.allFinite());
+}
+
+}  // namespace
+}  // namespace pipelay
