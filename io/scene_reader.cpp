@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -264,6 +265,8 @@ const char* kindName(ParameterKind kind) {
       return "list of numbers";
     case ParameterKind::StringList:
       return "list of strings";
+    case ParameterKind::File:
+      return "file path (relative to the scene's folder)";
   }
   return "value";
 }
@@ -993,6 +996,17 @@ ModuleParameters Reader::readModuleBlock(const ModuleInfo& info, const Field& bl
       case ParameterKind::String:
         if (std::optional<std::string> v = string(f))
           if (checkChoice(f, *v, spec.choices)) out.set(spec.name, *v);
+        break;
+      case ParameterKind::File:
+        if (std::optional<std::string> v = string(f)) {
+          const std::filesystem::path given(*v);
+          const std::string resolved =
+              given.is_absolute() ? *v : (std::filesystem::path(path_).parent_path() / given).string();
+          if (std::ifstream(resolved).good())
+            out.set(spec.name, resolved);
+          else
+            report(f, "cannot open file '" + resolved + "'");
+        }
         break;
       case ParameterKind::NumberList:
         if (std::optional<std::vector<double>> v = numberList(f, range)) out.set(spec.name, *v);

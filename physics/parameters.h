@@ -13,7 +13,9 @@
 
 namespace pipelay {
 
-enum class ParameterKind { Number, Vector3, Boolean, String, NumberList, StringList };
+// File: a path, relative to the scene file's folder unless absolute; the reader checks that it
+// can be opened and stores the resolved path.
+enum class ParameterKind { Number, Vector3, Boolean, String, NumberList, StringList, File };
 
 struct ParameterSpec {
   std::string name;

@@ -3,6 +3,7 @@
 #include "io/scene_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -816,6 +817,46 @@ TEST(SceneReader, ReferenceDocumentsEveryKeyAndModule) {
   EXPECT_NE(custom.find("default 0.5, >= 0 and <= 1"), std::string::npos);
   EXPECT_NE(custom.find("one of: linear, plastic"), std::string::npos);
   EXPECT_NE(custom.find("Read by: buoyancy"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pipelay
+
+#include <filesystem>
+#include <fstream>
+
+namespace pipelay {
+namespace {
+
+TEST(SceneReader, FileKeysAreTakenRelativeToTheSceneAndMustExist) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("pipelay_scene_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "raos.csv") << "# not parsed by the reader\n";
+  const std::string scene = (dir / "lay.yaml").string();
+  const std::string text = replaced(
+      kBase, "  gravity:\n",
+      "  gravity:\n  waves: {type: regular, height: 2, period: 8}\n  vessel: {reference: [0, 0, 10], rao_file: raos.csv}\n");
+  const Scene parsed = parseScene(text, scene);
+  bool found = false;
+  for (const auto& [name, parameters] : parsed.modules)
+    if (name == "vessel") {
+      EXPECT_EQ(parameters.string("rao_file"), (dir / "raos.csv").string());
+      found = true;
+    }
+  EXPECT_TRUE(found);
+  try {
+    parseScene(replaced(text, "raos.csv", "missing.csv"), scene);
+    ADD_FAILURE() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    const std::string& p = e.problems()[0];
+    EXPECT_NE(p.find(scene + ":"), std::string::npos) << p;
+    EXPECT_NE(p.find("modules.vessel.rao_file: cannot open file '" + (dir / "missing.csv").string()),
+              std::string::npos)
+        << p;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
