@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Speed of the paper's dynamic J-lay (inputs/paper/jlay_dynamic_8_5.yaml) and its cost per element.
+
+    python3 tools/benchmarks/dynamic_lay_benchmark.py [--pipelay build/pipelay] [--elements 20 200 2000]
+
+For each mesh the scene is run twice with lay stages of different length (D1 < D2 seconds at the
+scene's time step); the difference of the two runs' times is the cost of D2 - D1 seconds of time
+stepping alone (the static stages and the start-up cancel out). Reports, per mesh:
+  - the whole process's wall time for the full 180 s (20 elements only: the paper's case),
+  - the time stepping per simulated 180 s and per step, and the real-time factor,
+  - the cost per element per step (flat when the code scales linearly),
+  - the split of the longer run's time over modules and solver (pipelay's own `time ...` lines).
+Nothing is asserted: this is a measurement, to be quoted with the machine it ran on.
+"""
+import argparse
+import os
+import re
+import subprocess
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCENE = os.path.join(ROOT, "inputs", "paper", "jlay_dynamic_8_5.yaml")
+
+
+def run(pipelay, text, workdir, tag):
+    scene = os.path.join(workdir, tag + ".yaml")
+    with open(scene, "w") as f:
+        f.write(text)
+    start = time.perf_counter()
+    out = subprocess.run([pipelay, scene, "--quiet", "-o", os.path.join(workdir, tag)],
+                         check=True, capture_output=True, text=True).stdout
+    wall = time.perf_counter() - start
+    timers = dict(re.findall(r"^time (.+?): ([0-9.eE+-]+) s", out, re.M))
+    return wall, {k: float(v) for k, v in timers.items()}
+
+
+def variant(text, elements, duration):
+    text = re.sub(r"elements: 20\b", "elements: %d" % elements, text, count=1)
+    text = re.sub(r"duration: 180\b", "duration: %g" % duration, text, count=1)
+    # Node D (history) must exist on every mesh: keep the history to the first node set.
+    return re.sub(r"history: \[.*\]", "history: [pipe.start]", text)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--pipelay", default=os.path.join(ROOT, "build", "pipelay"))
+    parser.add_argument("--elements", type=int, nargs="+", default=[20, 200, 2000])
+    parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
+    args = parser.parse_args()
+    base = open(SCENE).read()
+    dt = float(re.search(r"time_step: ([0-9.]+)", base).group(1))
+    with tempfile.TemporaryDirectory() as work:
+        for n in args.elements:
+            d1, d2 = (20.0, 180.0) if n <= 200 else (2.0, 12.0)
+            best1 = best2 = None
+            for r in range(args.repeat):
+                w1, t1 = run(args.pipelay, variant(base, n, d1), work, "a%d_%d" % (n, r))
+                w2, t2 = run(args.pipelay, variant(base, n, d2), work, "b%d_%d" % (n, r))
+                if best1 is None or w1 < best1[0]: best1 = (w1, t1)
+                if best2 is None or w2 < best2[0]: best2 = (w2, t2)
+            steps = (d2 - d1) / dt
+            stepping = best2[1]["total"] - best1[1]["total"]
+            per_step = stepping / steps
+            print("%d elements:" % n)
+            if n == 20:
+                print("  whole process, 180 s lay (wall, incl. start-up): %.3f s" % best2[0])
+            print("  time stepping: %.3g s per step, %.3g s per 180 s (real-time factor %.0f)"
+                  % (per_step, per_step * 180 / dt, dt / per_step))
+            print("  per element per step: %.3g us" % (1e6 * per_step / n))
+            total = best2[1]["total"]
+            for name, seconds in sorted(best2[1].items(), key=lambda kv: -kv[1]):
+                if name != "total" and seconds > 0.01 * total:
+                    print("    %-24s %7.3f s (%4.1f %%)" % (name, seconds, 100 * seconds / total))
+
+
+if __name__ == "__main__":
+    main()
