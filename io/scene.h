@@ -63,6 +63,8 @@ struct StageSpec {
   double rayleighMass = 0;          // dynamic: Rayleigh damping C = a0 M + a1 K: a0, 1/s
   double rayleighStiffness = 0;     // dynamic: a1, s (K: the beam's tangent stiffness)
   std::vector<NodeRef> history;     // dynamic: nodes whose displacements history.csv records
+  int checkpointEvery = 0;          // dynamic: a checkpoint every this many steps (0: none)
+  double checkpointInterval = 0;    // dynamic: a checkpoint every this much simulated time, s
   std::vector<BoundaryConditionSpec> boundaryConditions;
   std::vector<NodalLoadSpec> loads;
 };
@@ -74,6 +76,7 @@ struct OutputSpec {
 
 struct Scene {
   std::string path;  // the scene file, as given
+  std::string hash;  // FNV-1a of the scene's text (checkpoints record it)
   std::string title;
   Environment environment;
   std::vector<SectionSpec> sections;

@@ -29,6 +29,7 @@
 #include <sstream>
 
 #include "catalogue.h"
+#include "restart/checkpoint_file.h"
 #include "scene_reader_detail.h"
 #include "solver/nox_solver.h"
 
@@ -191,6 +192,11 @@ const std::vector<KeyDoc>& stageKeys() {
        "The pipe's mass matrix in a dynamic stage: half of each element's mass at each node, or "
        "the consistent translational mass of linear interpolation, m L / 6 [2 1; 1 2] per "
        "direction (rotary inertia stays lumped)."},
+      {"checkpoint_every", "integer >= 1, optional (dynamic stages)",
+       "Write a checkpoint every this many time steps (besides the one at the end of every "
+       "stage); the last two are kept."},
+      {"checkpoint_interval", "number, s, > 0, optional (dynamic stages)",
+       "Write a checkpoint every this much simulated time."},
       {"rayleigh_damping", "list of two numbers >= 0, [a0 (1/s), a1 (s)], default [0, 0]",
        "Rayleigh damping C = a0 M + a1 K of a dynamic stage (K: the beam's tangent stiffness); "
        "damping ratio a0 / (2 omega) + a1 omega / 2 at angular frequency omega."},
@@ -1075,7 +1081,7 @@ void Reader::readStages(const Field& top, Scene& scene) {
     // Keys of the other kind of stage are errors, not silently ignored.
     const bool dynamic = stage.type == "dynamic";
     for (const char* key : {"duration", "time_step", "alpha", "output_every", "history", "mass",
-                            "rayleigh_damping"}) {
+                            "rayleigh_damping", "checkpoint_every", "checkpoint_interval"}) {
       Field f = field(s, key);
       if (f.present && !dynamic)
         report(f, std::string("is a key of dynamic stages; this stage is static"));
@@ -1093,6 +1099,11 @@ void Reader::readStages(const Field& top, Scene& scene) {
       if (every.present)
         if (std::optional<long long> n = integer(every, 1, 1000000000LL))
           stage.outputEvery = static_cast<int>(*n);
+      Field checkpoints = field(s, "checkpoint_every");
+      if (checkpoints.present)
+        if (std::optional<long long> n = integer(checkpoints, 1, 1000000000LL))
+          stage.checkpointEvery = static_cast<int>(*n);
+      stage.checkpointInterval = numberKey(s, "checkpoint_interval", false, kPositive).value_or(0);
       Field mass = field(s, "mass");
       if (mass.present)
         if (std::optional<std::string> v = string(mass))
@@ -1406,6 +1417,7 @@ Scene parseSceneWithCatalogue(const std::string& text, const std::string& path,
   }
   std::vector<std::string> problems = reader.problems();
   if (!problems.empty()) throw SceneError(std::move(problems));
+  scene.hash = fnv1aHex(text);
   return scene;
 }
 

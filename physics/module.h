@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,9 @@ struct SummaryLine {
   std::string unit;
 };
 
+// A module's history for checkpoints: named arrays of doubles (restored bit for bit).
+using ModuleState = std::map<std::string, std::vector<double>>;
+
 class PhysicsModule {
  public:
   virtual ~PhysicsModule() = default;
@@ -97,6 +101,10 @@ class PhysicsModule {
   // evolves with the solution (friction anchors, ...) moves on. A rejected step never calls it,
   // so its history stays as it was.
   virtual void commit(const EvaluationContext&) {}
+  // The history commit() evolves, for a checkpoint (nothing for modules without history), and its
+  // restoration; restoreState throws std::runtime_error saying what does not fit.
+  virtual void saveState(ModuleState&) const {}
+  virtual void restoreState(const ModuleState&) {}
   // Figures for the end-of-run summary; reactions: support reactions per node.
   virtual void addSummary(const EvaluationContext&, const std::vector<Vector6d>& /*reactions*/,
                           std::vector<SummaryLine>&) const {}

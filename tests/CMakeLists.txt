@@ -30,3 +30,8 @@ add_test(NAME mpi.scene_two_ranks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_ranks.sh $<TARGET_FILE:pipelay>
                  ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/inputs/hanging_pipe_catenary.yaml
                  02_slacken)
+
+# Checkpoints written on 2 ranks resumed on 2 and on 1 rank (a script, for the same reason).
+add_test(NAME mpi.restart_ranks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_ranks.sh $<TARGET_FILE:pipelay>
+                 ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/inputs/paper/jlay_dynamic_8_5.yaml)

@@ -104,3 +104,45 @@ TEST(Cli, SummaryReportsFiguresAndWhereTimeWent) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string fileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(Cli, RestartInAFreshProcessReproducesTheRunAndNeverOverwritesResults) {
+  // The dynamic J-lay shortened to 5 s, a checkpoint every 20 steps.
+  const fs::path dir = freshFolder("restart");
+  fs::create_directories(dir);
+  std::string text = fileBytes(scene("paper/jlay_dynamic_8_5.yaml"));
+  text.replace(text.find("duration: 180"), 13, "duration: 5\n    checkpoint_every: 20");
+  std::ofstream(dir / "lay.yaml") << text;
+  const std::string lay = (dir / "lay.yaml").string();
+  const Result full = run(kBinary + " --quiet " + lay + " -o " + (dir / "full").string());
+  ASSERT_EQ(full.status, 0) << full.output;
+  const std::string checkpoint = (dir / "full/checkpoints/04_lay_step0000020.h5").string();
+  ASSERT_TRUE(fs::exists(checkpoint));
+
+  // Into the folder of the first run: refused, nothing touched.
+  const std::string before = fileBytes(dir / "full/04_lay/nodes.csv");
+  const Result clash = run(kBinary + " --quiet " + lay + " -o " + (dir / "full").string() +
+                           " --restart " + checkpoint);
+  EXPECT_EQ(clash.status, 1) << clash.output;
+  EXPECT_NE(clash.output.find("--overwrite"), std::string::npos) << clash.output;
+  EXPECT_EQ(fileBytes(dir / "full/04_lay/nodes.csv"), before);
+
+  const Result resumed = run(kBinary + " --quiet " + lay + " -o " + (dir / "resumed").string() +
+                             " --restart " + checkpoint);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  // Same last frame, digit for digit (nodes.csv prints shortest round-trip doubles).
+  EXPECT_EQ(fileBytes(dir / "resumed/04_lay/nodes.csv"), before);
+
+  const Result orphan = run(kBinary + " " + lay + " --from-stage lay");
+  EXPECT_EQ(orphan.status, 1);
+  EXPECT_NE(orphan.output.find("--from-stage needs --restart"), std::string::npos) << orphan.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace

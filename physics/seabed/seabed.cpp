@@ -191,6 +191,36 @@ void Seabed::commit(const EvaluationContext& c) {
   }
 }
 
+namespace {
+
+std::vector<double> flatten(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<double> out;
+  for (const Eigen::Vector3d& x : v) out.insert(out.end(), x.data(), x.data() + 3);
+  return out;
+}
+
+void unflatten(const ModuleState& state, const std::string& key, std::vector<Eigen::Vector3d>& v) {
+  auto it = state.find(key);
+  if (it == state.end() || it->second.size() != 3 * v.size())
+    throw std::runtime_error("seabed: the checkpoint's '" + key + "' does not hold 3 values for each of " +
+                             std::to_string(v.size()) + " nodes");
+  for (size_t n = 0; n < v.size(); ++n) v[n] = Eigen::Vector3d(it->second.data() + 3 * n);
+}
+
+}  // namespace
+
+void Seabed::saveState(ModuleState& state) const {
+  state["anchor"] = flatten(anchor_);
+  state["axial"] = flatten(axial_);
+  state["lateral"] = flatten(lateral_);
+}
+
+void Seabed::restoreState(const ModuleState& state) {
+  unflatten(state, "anchor", anchor_);
+  unflatten(state, "axial", axial_);
+  unflatten(state, "lateral", lateral_);
+}
+
 void Seabed::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const int nodes = c.model.nodeCount();
   std::vector<double> force(nodes, 0.0), tributary(nodes, 0.0);

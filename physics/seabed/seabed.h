@@ -79,6 +79,9 @@ class Seabed : public PhysicsModule {
   std::string name() const override { return "seabed"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
   void commit(const EvaluationContext& context) override;
+  // The friction anchors and directions of every node.
+  void saveState(ModuleState& state) const override;
+  void restoreState(const ModuleState& state) override;
   // Per element: the seabed reaction per metre (the nodes' contact forces over their lengths).
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;
   // The lay-analysis figures of every line that rests on the seabed: top tension (the reaction

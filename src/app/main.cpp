@@ -1,6 +1,7 @@
 // pipelay: statics (and, later, dynamics) of an offshore pipeline from the vessel to the seabed.
 //
 //   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]   run a scene
+//           [--restart CHECKPOINT [--from-stage NAME]]        ... resumed from a checkpoint
 //   pipelay --check SCENE.yaml                               validate a scene without solving
 //   pipelay --help                                           options and the scene format
 //
@@ -25,6 +26,7 @@ namespace {
 
 const char* kUsage =
     "usage: pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]\n"
+    "               [--restart CHECKPOINT [--from-stage NAME]]\n"
     "       pipelay --check SCENE.yaml\n"
     "       pipelay --help\n"
     "\n"
@@ -33,6 +35,13 @@ const char* kUsage =
     "                 nodes.csv, elements.csv, convergence.csv and VTK frames (.pvd) for ParaView\n"
     "  --overwrite    allow writing into an output folder that already holds files\n"
     "  --quiet        no progress lines, only the summary\n"
+    "  --restart CHECKPOINT\n"
+    "                 resume from a checkpoint (OUTDIR/checkpoints/*.h5: one at the end of every\n"
+    "                 stage, and inside dynamic stages with checkpoint_every/checkpoint_interval):\n"
+    "                 the same scene goes on where the checkpoint was written\n"
+    "  --from-stage NAME\n"
+    "                 with --restart: stage NAME of this (possibly edited) scene starts from the\n"
+    "                 state at the end of the checkpoint's stage\n"
     "  --check        validate the scene and exit: 0 when valid, 1 with every problem listed\n"
     "  --help         this text\n"
     "\n"
@@ -40,7 +49,7 @@ const char* kUsage =
     "Exit status: 0 success, 1 invalid scene or options, 2 a stage failed to converge.\n";
 
 struct Options {
-  std::string scene, output;
+  std::string scene, output, restart, fromStage;
   bool check = false, help = false, overwrite = false, quiet = false;
 };
 
@@ -54,11 +63,19 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
     else if (a == "-o") {
       if (++i == argc) return error = "-o needs a folder", false;
       o.output = argv[i];
+    } else if (a == "--restart") {
+      if (++i == argc) return error = "--restart needs a checkpoint file", false;
+      o.restart = argv[i];
+    } else if (a == "--from-stage") {
+      if (++i == argc) return error = "--from-stage needs a stage name", false;
+      o.fromStage = argv[i];
     } else if (!a.empty() && a[0] == '-') return error = "unknown option '" + a + "'", false;
     else if (o.scene.empty()) o.scene = a;
     else return error = "more than one scene given ('" + o.scene + "', '" + a + "')", false;
   }
   if (!o.help && o.scene.empty()) return error = "no scene given", false;
+  if (!o.fromStage.empty() && o.restart.empty())
+    return error = "--from-stage needs --restart CHECKPOINT", false;
   return true;
 }
 
@@ -115,6 +132,12 @@ int main(int argc, char** argv) {
       return 1;
     }
 
+    pipelay::Checkpoint checkpoint;
+    if (!options.restart.empty()) {
+      checkpoint = pipelay::readCheckpoint(options.restart);  // on every rank: all restore it
+      run.restart = &checkpoint;
+      run.fromStage = options.fromStage;
+    }
     pipelay::StageRunner runner(scene, model, timers);
     const auto lines = runner.run(run);
     if (root) {
@@ -124,6 +147,12 @@ int main(int argc, char** argv) {
                     l.unit.c_str());
       std::printf("results: %s\n", run.outputDirectory.c_str());
     }
+  } catch (const pipelay::CheckpointError& e) {
+    // Every rank read the same file and scene: the same decision everywhere.
+    const std::string what = e.what();
+    const std::string where = what.find(options.restart) == std::string::npos ? options.restart + ": " : "";
+    if (root) std::fprintf(stderr, "pipelay: %s%s\n", where.c_str(), what.c_str());
+    return 1;
   } catch (const pipelay::StageFailure& e) {
     // Stage failures are collective decisions: every rank gets here together.
     if (root) std::fprintf(stderr, "pipelay: %s\n", e.what());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "catalogue.h"
@@ -316,25 +317,39 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   std::unique_ptr<StageWriter>& writer = setup.writer;
   const std::vector<Goal>& stageGoals = setup.goals;
   const std::map<LoadKey, Vector6d>& target = setup.target;
-  const double t0 = configuration_.time;
-
-  // Start consistent with the state: M a0 = -F(x0) on the free DOF with mass (a static state in
-  // equilibrium under the same loads gives a0 = 0); prescribed DOF start at rest.
   TimeStep step;
   step.alpha = stage.alpha;
   problem_.setTimeStep(nullptr);
   problem_.setDynamics(stage.consistentMass, stage.rayleighMass, stage.rayleighStiffness);
-  const auto constraints0 = constraintsAt(stageGoals, 0.0, t0, true);
-  problem_.setStep(configuration_, 1.0, constraints0, loadsAt(loads_, target, 0.0));
-  step.previousForce = problem_.force(configuration_);
-  const std::vector<double> f0 = allGather(step.previousForce);
-  std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
-  for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
-  configuration_.acceleration = problem_.accelerations(f0, prescribed);
-  problem_.setTimeStep(&step);
-
-  double t = 0, dt = stage.timeStep;
+  double t0 = configuration_.time, t = 0, dt = stage.timeStep;
   int steps = 0, iterations = 0, cutBacks = 0, attempt = 0;
+  if (resume_) {
+    // Picked up from a checkpoint inside this stage: its clock, step size and HHT history.
+    stageStart_ = resume_->stageStart;
+    t0 = resume_->t0;
+    t = resume_->t;
+    dt = resume_->dt;
+    steps = resume_->steps;
+    iterations = resume_->iterations;
+    cutBacks = resume_->cutBacks;
+    attempt = resume_->attempt;
+    for (int r = 0; r < map_.graph.ownedCount(); ++r)
+      for (int i = 0; i < 6; ++i)
+        step.previousForce.push_back(resume_->previousForce[6 * map_.graph.ownedNodes[r] + i]);
+    resume_.reset();
+  } else {
+    // Start consistent with the state: M a0 = -F(x0) on the free DOF with mass (a static state
+    // in equilibrium under the same loads gives a0 = 0); prescribed DOF start at rest.
+    const auto constraints0 = constraintsAt(stageGoals, 0.0, t0, true);
+    problem_.setStep(configuration_, 1.0, constraints0, loadsAt(loads_, target, 0.0));
+    step.previousForce = problem_.force(configuration_);
+    const std::vector<double> f0 = allGather(step.previousForce);
+    std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
+    for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
+    configuration_.acceleration = problem_.accelerations(f0, prescribed);
+  }
+  problem_.setTimeStep(&step);
+  const double interval = stage.checkpointInterval;
   while (t < stage.duration * (1 - 1e-12)) {
     const double h = std::min(dt, stage.duration - t);
     const double lambda = (t + h) / stage.duration;
@@ -396,6 +411,21 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     if (root && !options.quiet && (steps % stage.outputEvery == 0 || last))
       std::printf("stage %s: t = %.6g s, %zu iterations\n", stage.name.c_str(), step.time,
                   report.iterations.size());
+    const bool due = (stage.checkpointEvery > 0 && steps % stage.checkpointEvery == 0) ||
+                     (interval > 0 && std::floor(t / interval) > std::floor((t - h) / interval));
+    if (due && !last && !checkpointDirectory_.empty()) {
+      const DynamicProgress progress{t0, t, dt, steps, iterations, cutBacks, attempt,
+                                     allGather(step.previousForce), stageStart_};
+      char name[96];
+      std::snprintf(name, sizeof name, "%02d_%s_step%07d.h5", index + 1, stage.name.c_str(), steps);
+      writeCheckpointFile(checkpointDirectory_, name, index, &progress);
+      // Keep the last two: the newest, and the one before in case the newest is damaged.
+      stageCheckpoints_.push_back(checkpointDirectory_ + "/" + name);
+      if (stageCheckpoints_.size() > 2) {
+        if (root) std::filesystem::remove(stageCheckpoints_.front());
+        stageCheckpoints_.erase(stageCheckpoints_.begin());
+      }
+    }
   }
   problem_.setTimeStep(nullptr);
   problem_.setDynamics(false, 0, 0);
@@ -403,15 +433,26 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
 }
 
 std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
+  checkpointDirectory_ = options.checkpointDirectory;
+  if (checkpointDirectory_.empty() && !options.outputDirectory.empty())
+    checkpointDirectory_ = options.outputDirectory + "/checkpoints";
+  size_t first = 0;
+  if (options.restart) first = static_cast<size_t>(restore(*options.restart, options.fromStage));
   // The sea moves only in dynamic stages: static stages (setting the pipe up) are in still water,
   // the vessel's hang-off point at the stage's time aside.
   const WaveField* sea = environment_.waves;
-  for (size_t i = 0; i < scene_.stages.size(); ++i) {
+  for (size_t i = first; i < scene_.stages.size(); ++i) {
     const StageSpec& stage = scene_.stages[i];
     const bool dynamic = stage.type == "dynamic";
     environment_.waves = dynamic ? sea : nullptr;
+    stageCheckpoints_.clear();
     if (dynamic) runDynamic(stage, static_cast<int>(i), options);
     else runStatic(stage, static_cast<int>(i), options);
+    if (!checkpointDirectory_.empty()) {
+      char name[96];
+      std::snprintf(name, sizeof name, "%02d_%s_end.h5", static_cast<int>(i) + 1, stage.name.c_str());
+      writeCheckpointFile(checkpointDirectory_, name, static_cast<int>(i), nullptr);
+    }
   }
   environment_.waves = sea;
   return summary();

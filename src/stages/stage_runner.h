@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 #include "io/scene.h"
 #include "model/configuration.h"
 #include "module.h"
+#include "restart/checkpoint_file.h"
 #include "solver/nox_solver.h"
 #include "stages/static_problem.h"
 #include "timing/timers.h"
@@ -31,6 +33,13 @@ struct RunOptions {
   bool quiet = false;           // no progress lines
   // Called after every accepted step with the new state (time histories, studies, tests).
   std::function<void(const Configuration&)> onStep;
+  // Where checkpoints go: one at the end of every stage, and within dynamic stages as they ask
+  // (checkpoint_every, checkpoint_interval). Empty: outputDirectory/checkpoints, or none when
+  // nothing is written.
+  std::string checkpointDirectory;
+  // Resume from a checkpoint (StageRunner::restore explains how).
+  const Checkpoint* restart = nullptr;
+  std::string fromStage;
 };
 
 class StageRunner {
@@ -38,7 +47,8 @@ class StageRunner {
   // Builds the modules the scene names (and only those), the DOF map and the solver.
   StageRunner(const Scene& scene, const Model& model, Timers& timers);
   ~StageRunner();
-  // Throws StageFailure when a stage cannot be completed.
+  // Throws StageFailure when a stage cannot be completed, CheckpointError when options.restart
+  // does not fit this scene (the message says what differs).
   std::vector<SummaryLine> run(const RunOptions& options);
   const Configuration& configuration() const { return configuration_; }
   // Reactions at the end of the last stage, per node.
@@ -52,6 +62,26 @@ class StageRunner {
   using LoadKey = std::pair<int, bool>;  // node, follower
   struct Goal;
   struct StageSetup;
+  // Where a dynamic stage is: what a checkpoint inside it must hold besides the state.
+  struct DynamicProgress {
+    double t0 = 0, t = 0, dt = 0;  // the stage's start time, time into it, next step size
+    int steps = 0, iterations = 0, cutBacks = 0, attempt = 0;
+    std::vector<double> previousForce;  // F(x_n, v_n) of HHT, 6 per global node
+    Configuration stageStart;           // what the stage's supports hold
+  };
+
+  // The whole state in a checkpoint (collective: the HHT force is gathered), and back. `progress`:
+  // inside a dynamic stage; null at the end of stage `stage`.
+  Checkpoint makeCheckpoint(int stage, const DynamicProgress* progress) const;
+  // Restores a checkpoint and returns the stage to run next. Without fromStage (recover) the scene
+  // must be the one the checkpoint was written for (same hash) and the run continues where it
+  // stopped, in the middle of a dynamic stage too. With fromStage, stage `fromStage` of this scene
+  // (which may differ: later stages edited, modules added) starts from the checkpoint's state,
+  // which must be the end of a stage; the model (lines, elements) must be the same.
+  int restore(const Checkpoint& checkpoint, const std::string& fromStage);
+  // Writes a checkpoint (root writes, every rank takes part) to `directory`/`name`.
+  void writeCheckpointFile(const std::string& directory, const std::string& name, int stage,
+                           const DynamicProgress* progress) const;
   StageSetup beginStage(const StageSpec& stage, int index, const RunOptions& options);
   void runStatic(const StageSpec& stage, int index, const RunOptions& options);
   void runDynamic(const StageSpec& stage, int index, const RunOptions& options);
@@ -89,6 +119,9 @@ class StageRunner {
   std::vector<Vector6d> reactions_;
   std::vector<SolveReport> reports_;
   std::vector<SummaryLine> stageLines_;
+  std::optional<DynamicProgress> resume_;  // a dynamic stage to pick up in the middle
+  std::string checkpointDirectory_;        // empty: no checkpoints
+  std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first
 };
 
 }  // namespace pipelay
