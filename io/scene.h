@@ -23,11 +23,19 @@ struct SectionSpec {
   double contentsDensity = 0;  // kg/m^3 of what fills the bore
 };
 
+// A part of a line with its own section (`segments:`): elements [firstElement, + elementCount).
+struct SegmentSpec {
+  std::string name;
+  int firstElement = 0, elementCount = 0;
+};
+
 struct LineSpec {
   std::string name;
-  std::string section;
+  std::string section;  // of every element, unless `segments` gives them
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
   std::vector<double> elementLengths;  // from `elements: N` (equal) or `element_lengths: [...]`
+  std::vector<std::string> elementSections;  // per element with segments; empty otherwise
+  std::vector<SegmentSpec> segments;
 };
 
 // Which nodes a boundary condition or load applies to: a node set name ("pipe.end") as written.
@@ -51,6 +59,22 @@ struct NodalLoadSpec {
   bool follower = false;  // true: force and moment turn with the node's triad
 };
 
+// A winch on the vessel paying a segment (the A&R cable) out (> 0) or in (< 0): its unstretched
+// length changes by payOut over the stage, or at `speed` m/s through a dynamic stage.
+struct WinchSpec {
+  std::string segment;  // "<line>.<segment>"
+  double payOut = 0;    // m over the stage
+  double speed = 0;     // m/s (dynamic stages)
+  bool bySpeed = false;
+};
+
+// Ends a dynamic stage early: when any node of the set gets below (or above) a height.
+struct StopCondition {
+  NodeRef node;
+  double height = 0;  // z, m
+  bool below = true;
+};
+
 struct StageSpec {
   std::string name;
   std::string type = "static";      // "static" or "dynamic"
@@ -67,6 +91,9 @@ struct StageSpec {
   double checkpointInterval = 0;    // dynamic: a checkpoint every this much simulated time, s
   std::vector<BoundaryConditionSpec> boundaryConditions;
   std::vector<NodalLoadSpec> loads;
+  std::optional<WinchSpec> winch;
+  std::vector<std::string> release;     // segments taken out of the model from this stage on
+  std::optional<StopCondition> stopWhen;  // dynamic stages
 };
 
 struct OutputSpec {

@@ -145,6 +145,20 @@ const std::vector<KeyDoc>& lineKeys() {
       {"element_lengths",
        "list of numbers, m, each > 0, summing to |end - start| (to 1e-9 relative)",
        "Element lengths from start to end."},
+      {"segments", "list of maps (below), instead of section and elements",
+       "Parts of the line with their own section, from start to end: a pipe and the A&R cable "
+       "joined to it, say. Their lengths sum to |end - start|."},
+  };
+  return keys;
+}
+
+const std::vector<KeyDoc>& segmentKeys() {
+  static const std::vector<KeyDoc> keys = {
+      {"name", "string, required, unique in its line, without '.'",
+       "Names the node sets <line>.<name>.start, .end and .all, and the segment a winch pays out."},
+      {"section", "string, required", "The name of one of the `sections:`."},
+      {"length", "number, m, > 0, required", "Unstretched length."},
+      {"elements", "integer >= 1, required", "Number of equal elements."},
   };
   return keys;
 }
@@ -209,6 +223,17 @@ const std::vector<KeyDoc>& stageKeys() {
        "How the stage's loads and prescribed motions are ramped: N gives the factors 1/N, 2/N, "
        "..., "
        "1."},
+      {"winch", "map, optional: {segment: <line>.<segment>, pay_out: m} or {segment, speed: m/s}",
+       "A winch at the segment's end (the line's end side) pays it out (> 0) or in (< 0): its "
+       "unstretched length changes by pay_out over the stage, or at speed through a dynamic "
+       "stage; all its elements stretch alike (no remeshing). Its tension and length are "
+       "reported."},
+      {"release", "list of segments, optional",
+       "Segments taken out of the model from this stage on (an A&R cable let go): their "
+       "elements no longer act and their other nodes stay where they are."},
+      {"stop_when", "map, optional (dynamic stages): {node: SET, z_below: m} or {node, z_above}",
+       "Ends the stage early, once any node of the set is below (above) the height; loads and "
+       "prescribed motions stay where they had got to."},
       {"boundary_conditions", "list of maps, optional", "Supports and prescribed motions (below)."},
       {"loads", "list of maps, optional", "Nodal forces and moments (below)."},
   };
@@ -457,6 +482,12 @@ class Reader {
   void readEnvironment(const Field& top, Scene& scene);
   void readSections(const Field& top, Scene& scene);
   void readLines(const Field& top, Scene& scene);
+  // A section name that must be one of `sections:` (reported otherwise; returned either way).
+  std::optional<std::string> sectionName(const Field& section);
+  void readSegments(const Field& list, double lineLength, LineSpec& spec);
+  // winch, release, stop_when of a stage.
+  void readInstallationKeys(const Field& stageField, StageSpec& stage);
+  std::optional<std::string> segmentName(const Field& f);
   void readModules(const Field& top, Scene& scene);
   ModuleParameters readModuleBlock(const ModuleInfo& info, const Field& block);
   void readSolver(const Field& top, Scene& scene);
@@ -478,6 +509,7 @@ class Reader {
   std::vector<std::string> lineNames_;
   std::vector<std::string> nodeSets_;
   std::map<std::string, long long> lineNodeCount_;  // nodes of each line, for <line>.node<k>
+  std::vector<std::string> segmentNames_;           // "<line>.<segment>"
   const Scene* scene_ = nullptr;  // the scene being read (modules are read before the stages)
   bool moduleNamed(const std::string& name) const {
     if (!scene_) return false;
@@ -837,22 +869,6 @@ void Reader::readLines(const Field& top, Scene& scene) {
         for (const char* suffix : {".start", ".end", ".all"}) nodeSets_.push_back(*name + suffix);
       }
     }
-    Field section = required(l, "section");
-    if (section.present) {
-      if (std::optional<std::string> s = string(section)) {
-        spec.section = *s;
-        if (!sectionNames_.count(*s)) {
-          const std::vector<std::string> known(sectionNames_.begin(), sectionNames_.end());
-          std::string message = "no section is named '" + *s + "'";
-          const std::string guess = detail::closestMatch(*s, known);
-          if (!guess.empty())
-            message += "; did you mean '" + guess + "'?";
-          else if (!known.empty())
-            message += " (sections: " + joinStrings(known, ", ") + ")";
-          report(section, message);
-        }
-      }
-    }
     Field startField = required(l, "start");
     Field endField = required(l, "end");
     std::optional<Eigen::Vector3d> start, end;
@@ -870,44 +886,170 @@ void Reader::readLines(const Field& top, Scene& scene) {
       }
     }
 
-    Field elements = field(l, "elements");
-    Field lengths = field(l, "element_lengths");
-    if (elements.present && lengths.present) {
-      report(lengths, "give either elements or element_lengths, not both");
-    } else if (!elements.present && !lengths.present) {
-      report(l.mark, childPath(l.path, "elements"),
-             "required key is missing (give elements: N or element_lengths: [...])");
-    } else if (elements.present) {
-      std::optional<long long> n = integer(elements, 1, kMaxElementsPerLine);
-      if (n && lineLength > 0) spec.elementLengths.assign(static_cast<size_t>(*n), lineLength / *n);
-    } else if (expectList(lengths, "a list of element lengths", false)) {
-      if (lengths.node.size() == 0) report(lengths, "must list at least one element length");
-      std::vector<double> values;
-      bool ok = true;
-      for (const Field& entry : items(lengths)) {
-        std::optional<double> v = number(entry);
-        if (v && !(*v > 0)) {
-          report(entry, "must be > 0 (a zero-length element) but is " + valueText(entry, *v));
-          v.reset();
+    Field segments = field(l, "segments");
+    if (segments.present) {
+      for (const char* key : {"section", "elements", "element_lengths"})
+        if (field(l, key).present)
+          report(field(l, key), "give either segments, or section with elements or "
+                                "element_lengths, not both");
+      readSegments(segments, lineLength, spec);
+    } else {
+      if (std::optional<std::string> s = sectionName(required(l, "section"))) spec.section = *s;
+      Field elements = field(l, "elements");
+      Field lengths = field(l, "element_lengths");
+      if (elements.present && lengths.present) {
+        report(lengths, "give either elements or element_lengths, not both");
+      } else if (!elements.present && !lengths.present) {
+        report(l.mark, childPath(l.path, "elements"),
+               "required key is missing (give elements: N or element_lengths: [...])");
+      } else if (elements.present) {
+        std::optional<long long> n = integer(elements, 1, kMaxElementsPerLine);
+        if (n && lineLength > 0) spec.elementLengths.assign(static_cast<size_t>(*n), lineLength / *n);
+      } else if (expectList(lengths, "a list of element lengths", false)) {
+        if (lengths.node.size() == 0) report(lengths, "must list at least one element length");
+        std::vector<double> values;
+        bool ok = true;
+        for (const Field& entry : items(lengths)) {
+          std::optional<double> v = number(entry);
+          if (v && !(*v > 0)) {
+            report(entry, "must be > 0 (a zero-length element) but is " + valueText(entry, *v));
+            v.reset();
+          }
+          if (v)
+            values.push_back(*v);
+          else
+            ok = false;
         }
-        if (v)
-          values.push_back(*v);
-        else
-          ok = false;
-      }
-      if (ok && !values.empty()) {
-        double sum = 0;
-        for (double v : values) sum += v;
-        if (lineLength > 0 && std::fabs(sum - lineLength) > 1e-9 * lineLength)
-          report(lengths, "element lengths sum to " + formatNumber(sum, 12) +
-                              " but the line is |end - start| = " + formatNumber(lineLength, 12) +
-                              " long");
-        spec.elementLengths = values;
+        if (ok && !values.empty()) {
+          double sum = 0;
+          for (double v : values) sum += v;
+          if (lineLength > 0 && std::fabs(sum - lineLength) > 1e-9 * lineLength)
+            report(lengths, "element lengths sum to " + formatNumber(sum, 12) +
+                                " but the line is |end - start| = " + formatNumber(lineLength, 12) +
+                                " long");
+          spec.elementLengths = values;
+        }
       }
     }
     if (!spec.name.empty())
       lineNodeCount_[spec.name] = static_cast<long long>(spec.elementLengths.size()) + 1;
     scene.lines.push_back(spec);
+  }
+}
+
+std::optional<std::string> Reader::sectionName(const Field& section) {
+  if (!section.present) return std::nullopt;
+  std::optional<std::string> s = string(section);
+  if (!s || sectionNames_.count(*s)) return s;
+  const std::vector<std::string> known(sectionNames_.begin(), sectionNames_.end());
+  std::string message = "no section is named '" + *s + "'";
+  const std::string guess = detail::closestMatch(*s, known);
+  if (!guess.empty())
+    message += "; did you mean '" + guess + "'?";
+  else if (!known.empty())
+    message += " (sections: " + joinStrings(known, ", ") + ")";
+  report(section, message);
+  return s;
+}
+
+void Reader::readSegments(const Field& list, double lineLength, LineSpec& spec) {
+  if (!expectList(list, "a list of segments", false)) return;
+  if (list.node.size() == 0) report(list, "must list at least one segment");
+  std::map<std::string, YAML::Mark> names;
+  double sum = 0;
+  bool complete = true;
+  for (const Field& f : items(list)) {
+    if (!expectMap(f, "a map of segment keys", false)) {
+      complete = false;
+      continue;
+    }
+    checkKeys(f, keyNames(segmentKeys()));
+    SegmentSpec segment;
+    if (std::optional<std::string> name = uniqueName(f, names, "segment")) {
+      segment.name = *name;
+      if (name->find('.') != std::string::npos)
+        report(field(f, "name"), "must not contain '.' but is '" + *name + "'");
+      else if (!spec.name.empty()) {
+        for (const char* suffix : {".start", ".end", ".all"})
+          nodeSets_.push_back(spec.name + "." + *name + suffix);
+        segmentNames_.push_back(spec.name + "." + *name);
+      }
+    }
+    const std::optional<std::string> section = sectionName(required(f, "section"));
+    const std::optional<double> length = numberKey(f, "length", true, kPositive);
+    std::optional<long long> n;
+    Field elements = required(f, "elements");
+    if (elements.present) n = integer(elements, 1, kMaxElementsPerLine);
+    if (!section || !length || !n) {
+      complete = false;
+      continue;
+    }
+    segment.firstElement = static_cast<int>(spec.elementLengths.size());
+    segment.elementCount = static_cast<int>(*n);
+    spec.elementLengths.insert(spec.elementLengths.end(), static_cast<size_t>(*n), *length / *n);
+    spec.elementSections.insert(spec.elementSections.end(), static_cast<size_t>(*n), *section);
+    spec.segments.push_back(segment);
+    sum += *length;
+  }
+  if (complete && lineLength > 0 && std::fabs(sum - lineLength) > 1e-9 * lineLength)
+    report(list, "segment lengths sum to " + formatNumber(sum, 12) + " but the line is |end - start| = " +
+                     formatNumber(lineLength, 12) + " long");
+}
+
+std::optional<std::string> Reader::segmentName(const Field& f) {
+  std::optional<std::string> name = string(f);
+  if (!name || contains(segmentNames_, *name)) return name;
+  std::string message = "no segment is named '" + *name + "'";
+  const std::string guess = detail::closestMatch(*name, segmentNames_);
+  if (!guess.empty()) message += "; did you mean '" + guess + "'?";
+  message += segmentNames_.empty() ? " (no line has segments)"
+                                   : " (segments: " + joinStrings(segmentNames_, ", ") + ")";
+  report(f, message);
+  return std::nullopt;
+}
+
+void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
+  const bool dynamic = stage.type == "dynamic";
+  Field winch = field(s, "winch");
+  if (winch.present && expectMap(winch, "a map (segment, pay_out or speed)", false)) {
+    checkKeys(winch, {"segment", "pay_out", "speed"});
+    WinchSpec w;
+    Field segment = required(winch, "segment");
+    if (segment.present)
+      if (std::optional<std::string> name = segmentName(segment)) w.segment = *name;
+    Field payOut = field(winch, "pay_out"), speed = field(winch, "speed");
+    if (payOut.present == speed.present) {
+      report(winch, "give one of pay_out (m over the stage) and speed (m/s)");
+    } else if (speed.present && !dynamic) {
+      report(speed, "is for dynamic stages; give pay_out (m over the stage) in a static one");
+    } else if (speed.present) {
+      if (std::optional<double> v = number(speed, Range{})) {
+        w.speed = *v;
+        w.bySpeed = true;
+      }
+    } else if (std::optional<double> v = number(payOut, Range{})) {
+      w.payOut = *v;
+    }
+    stage.winch = w;
+  }
+  Field release = field(s, "release");
+  if (release.present && expectList(release, "a list of segments", true))
+    for (const Field& entry : items(release))
+      if (std::optional<std::string> name = segmentName(entry)) stage.release.push_back(*name);
+  Field stop = field(s, "stop_when");
+  if (stop.present && dynamic && expectMap(stop, "a map (node, z_below or z_above)", false)) {
+    checkKeys(stop, {"node", "z_below", "z_above"});
+    StopCondition c;
+    Field node = required(stop, "node");
+    if (node.present) c.node = nodeSet(node);
+    Field below = field(stop, "z_below"), above = field(stop, "z_above");
+    if (below.present == above.present) {
+      report(stop, "give one of z_below and z_above (m)");
+    } else if (std::optional<double> z = number(below.present ? below : above, Range{})) {
+      c.height = *z;
+      c.below = below.present;
+    }
+    stage.stopWhen = c;
   }
 }
 
@@ -1081,7 +1223,8 @@ void Reader::readStages(const Field& top, Scene& scene) {
     // Keys of the other kind of stage are errors, not silently ignored.
     const bool dynamic = stage.type == "dynamic";
     for (const char* key : {"duration", "time_step", "alpha", "output_every", "history", "mass",
-                            "rayleigh_damping", "checkpoint_every", "checkpoint_interval"}) {
+                            "rayleigh_damping", "checkpoint_every", "checkpoint_interval",
+                            "stop_when"}) {
       Field f = field(s, key);
       if (f.present && !dynamic)
         report(f, std::string("is a key of dynamic stages; this stage is static"));
@@ -1126,6 +1269,7 @@ void Reader::readStages(const Field& top, Scene& scene) {
     } else {
       stage.loadFactors = {1.0};
     }
+    readInstallationKeys(s, stage);
     Field bcs = field(s, "boundary_conditions");
     if (bcs.present && expectList(bcs, "a list of boundary conditions", true))
       for (const Field& bc : items(bcs)) readBoundaryCondition(bc, stage);
@@ -1447,6 +1591,8 @@ std::string sceneReferenceWithCatalogue(const std::vector<ModuleInfo>& catalogue
   appendKeys(out, sectionKeys(), "  ");
   out << "\nlines: (each entry)\n";
   appendKeys(out, lineKeys(), "  ");
+  out << "\n  segments: (each entry)\n";
+  appendKeys(out, segmentKeys(), "    ");
   out << "\nsolver:\n";
   appendKeys(out, solverKeys(), "  ");
   out << "\noutput:\n";

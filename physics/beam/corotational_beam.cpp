@@ -98,7 +98,7 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
 void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const int n = c.model.elementCount();
   std::vector<double> tension(n), torsion(n), moment1(n), moment2(n), curvature(n), strain(n);
-  for (int e = 0; e < n; ++e) {
+  for (int e : c.elements) {  // released elements report zeros
     const CorotationalResponse r = evaluate(c, e, false);
     const PipeSection& section = c.model.sections[c.model.elements[e].section];
     const Vector7d& f = r.localForce;

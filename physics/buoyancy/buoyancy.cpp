@@ -108,7 +108,7 @@ void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& res
   const std::vector<double>& tension = results.values[wall - results.names.begin()];
   std::vector<double> effective(tension.size());
   const Environment& env = c.environment;
-  for (int e = 0; e < c.model.elementCount(); ++e) {
+  for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
     const PipeSection& s = c.model.sections[element.section];
     const double zMid = 0.5 * (c.configuration.position[element.node[0]].z() +

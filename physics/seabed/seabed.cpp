@@ -160,13 +160,12 @@ NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
 }
 
 void Seabed::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
-  // Each node once: the first node of each local element, and the last node of a line.
+  // Each node of the elements in play once.
+  std::vector<char> seen(c.model.nodeCount(), 0);
   for (int e : c.elements) {
-    const BeamElement& element = c.model.elements[e];
-    const bool lastOfLine = e + 1 == c.model.elementCount() ||
-                            c.model.elements[e + 1].node[0] != element.node[1];
-    for (int i = 0; i < (lastOfLine ? 2 : 1); ++i) {
-      const int node = element.node[i];
+    for (int node : c.model.elements[e].node) {
+      if (seen[node]) continue;
+      seen[node] = 1;
       const NodeContact contact = contactAt(c, node);
       if (!contact.touching) continue;
       Vector6d r = Vector6d::Zero();

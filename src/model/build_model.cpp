@@ -22,12 +22,22 @@ Model buildModel(const Scene& scene) {
     section.deriveStiffness();
     model.sections.push_back(section);
   }
-  for (const LineSpec& line : scene.lines) {
-    int section = -1;
+  auto sectionIndex = [&](const std::string& name, const std::string& line) {
     for (size_t i = 0; i < model.sections.size(); ++i)
-      if (model.sections[i].name == line.section) section = static_cast<int>(i);
-    if (section < 0) throw std::invalid_argument("line '" + line.name + "': unknown section");
-    model.addStraightLine(line.name, section, line.start, line.end, line.elementLengths);
+      if (model.sections[i].name == name) return static_cast<int>(i);
+    throw std::invalid_argument("line '" + line + "': unknown section '" + name + "'");
+  };
+  for (const LineSpec& line : scene.lines) {
+    if (line.segments.empty()) {
+      model.addStraightLine(line.name, sectionIndex(line.section, line.name), line.start, line.end,
+                            line.elementLengths);
+      continue;
+    }
+    model.addStraightLine(line.name, sectionIndex(line.elementSections.front(), line.name),
+                          line.start, line.end, line.elementLengths);
+    for (const SegmentSpec& s : line.segments)
+      model.addSegment(s.name, sectionIndex(line.elementSections[s.firstElement], line.name),
+                       s.firstElement, s.elementCount);
   }
   return model;
 }

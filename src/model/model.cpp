@@ -77,4 +77,25 @@ int Model::addStraightLine(const std::string& name, int section, const Eigen::Ve
   return static_cast<int>(lines.size()) - 1;
 }
 
+void Model::addSegment(const std::string& name, int section, int first, int count) {
+  const Line& line = lines.back();
+  if (first < 0 || count < 1 || first + count > line.elementCount)
+    throw std::invalid_argument("line '" + line.name + "': segment '" + name + "' out of range");
+  Segment segment;
+  segment.name = line.name + "." + name;
+  segment.line = static_cast<int>(lines.size()) - 1;
+  segment.firstElement = line.firstElement + first;
+  segment.elementCount = count;
+  std::vector<int> all;
+  for (int e = segment.firstElement; e < segment.firstElement + count; ++e) {
+    elements[e].section = section;
+    all.push_back(elements[e].node[0]);
+  }
+  all.push_back(elements[segment.firstElement + count - 1].node[1]);
+  nodeSets[segment.name + ".start"] = {all.front()};
+  nodeSets[segment.name + ".end"] = {all.back()};
+  nodeSets[segment.name + ".all"] = all;
+  segments.push_back(segment);
+}
+
 }  // namespace pipelay

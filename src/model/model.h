@@ -38,12 +38,21 @@ struct BeamElement {
   int section = 0;
   double restLength = 0;  // L0, m
   int line = 0;           // index of the line this element belongs to
+  bool active = true;     // false once released (a stage's `release`): it no longer acts
 };
 
 struct Line {
   std::string name;
   int firstNode = 0, lastNode = 0;        // node range [firstNode, lastNode]
   int firstElement = 0, elementCount = 0;  // element range
+};
+
+// A named part of a line (a pipe and its A&R cable, say): elements [firstElement, + elementCount),
+// named "<line>.<segment>" here and in node sets.
+struct Segment {
+  std::string name;
+  int line = 0;
+  int firstElement = 0, elementCount = 0;
 };
 
 struct Model {
@@ -64,6 +73,10 @@ struct Model {
   // line) and t3 = t1 x t2. Returns the line's index.
   int addStraightLine(const std::string& name, int section, const Eigen::Vector3d& start,
                       const Eigen::Vector3d& end, const std::vector<double>& elementLengths);
+  // Names elements [first, first + count) of the last line added a segment, with node sets
+  // <line>.<name>.start, .end and .all, and gives them `section`.
+  void addSegment(const std::string& name, int section, int first, int count);
+  std::vector<Segment> segments;
 };
 
 }  // namespace pipelay

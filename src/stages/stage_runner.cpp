@@ -55,10 +55,10 @@ struct StageRunner::Goal {
 
 StageRunner::StageRunner(const Scene& scene, const Model& model, Timers& timers)
     : scene_(scene), model_(model), environment_(scene.environment),
-      modules_(createModules(scene, model, environment_)), timers_(timers),
-      map_(DofMap::build(model, mpiRank(), mpiSize())),
-      problem_(model, environment_, modules_, map_, timers),
-      configuration_(Configuration::reference(model)) {
+      modules_(createModules(scene, model_, environment_)), timers_(timers),
+      map_(DofMap::build(model_, mpiRank(), mpiSize())),
+      problem_(model_, environment_, modules_, map_, timers),
+      configuration_(Configuration::reference(model_)) {
   for (const auto& module : modules_)
     if (const auto* vessel = dynamic_cast<const Vessel*>(module.get())) vessel_ = vessel;
   ScopedTimer timer(timers_, "solver setup");

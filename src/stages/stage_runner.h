@@ -44,7 +44,8 @@ struct RunOptions {
 
 class StageRunner {
  public:
-  // Builds the modules the scene names (and only those), the DOF map and the solver.
+  // Builds the modules the scene names (and only those), the DOF map and the solver, on a copy
+  // of the model (its topology never changes).
   StageRunner(const Scene& scene, const Model& model, Timers& timers);
   ~StageRunner();
   // Throws StageFailure when a stage cannot be completed, CheckpointError when options.restart
@@ -105,7 +106,8 @@ class StageRunner {
   std::vector<SummaryLine> summary() const;
 
   const Scene& scene_;
-  const Model& model_;
+  // The runner's own copy: a winch changes rest lengths, a release deactivates elements.
+  Model model_;
   Environment environment_;  // the scene's, with the sea state of a `waves` module
   std::vector<std::unique_ptr<PhysicsModule>> modules_;
   const class Vessel* vessel_ = nullptr;  // the `vessel` module, when the scene has one

@@ -18,7 +18,10 @@ std::vector<ElementMass> elementMasses(const Model& model, bool consistent) {
     const double ro = 0.5 * s.outerDiameter, ri = ro - s.wallThickness;
     const double I = 0.25 * 3.14159265358979323846 * (ro * ro * ro * ro - ri * ri * ri * ri);
     const double j = s.wallArea() > 0 ? s.massPerLength / s.wallArea() * I * e.restLength / 2 : 0;
-    out.push_back(consistent ? ElementMass{m / 3, m / 6, j} : ElementMass{m / 2, 0, j});
+    if (!e.active)
+      out.push_back(ElementMass{});  // released: no mass either
+    else
+      out.push_back(consistent ? ElementMass{m / 3, m / 6, j} : ElementMass{m / 2, 0, j});
   }
   return out;
 }
@@ -38,8 +41,8 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const DofMap& map, Timers& timers)
     : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
       assembler_(map), rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()),
-      allElements_(model.elementCount()), elementMass_(elementMasses(model, false)) {
-  for (int e = 0; e < model.elementCount(); ++e) allElements_[e] = e;
+      elementMass_(elementMasses(model, false)) {
+  refreshElements();
 }
 
 void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
@@ -49,7 +52,7 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   moduleLoadFactor_ = moduleLoadFactor;
   constraints_ = std::move(constraints);
   loads_ = std::move(loads);
-  const EvaluationContext context{model_, start_, environment_, map_.localElements,
+  const EvaluationContext context{model_, start_, environment_, localElements_,
                                   moduleLoadFactor_, 0.0, stepTime()};
   for (const auto& module : modules_) {
     ScopedTimer timer(timers_, "module " + module->name());
@@ -94,7 +97,7 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   assembler_.start(residual, jacobian, &rotationTangent_);
   const double velocityFactor =
       timeStep_ ? timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt) : 0.0;
-  const EvaluationContext context{model_, trial, environment_, map_.localElements,
+  const EvaluationContext context{model_, trial, environment_, localElements_,
                                   moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
   for (const auto& module : modules_) {
     ScopedTimer timer(timers_, "module " + module->name());
@@ -133,7 +136,18 @@ void StaticProblem::newmarkRates(const std::vector<double>& increment, Configura
             start_.acceleration[n], end.velocity[n], end.acceleration[n]);
 }
 
+void StaticProblem::refreshElements() {
+  localElements_.clear();
+  allElements_.clear();
+  for (int e : map_.localElements)
+    if (model_.elements[e].active) localElements_.push_back(e);
+  for (int e = 0; e < model_.elementCount(); ++e)
+    if (model_.elements[e].active) allElements_.push_back(e);
+  elementMass_ = elementMasses(model_, consistentMass_);
+}
+
 void StaticProblem::setDynamics(bool consistentMass, double a0, double a1) {
+  consistentMass_ = consistentMass;
   elementMass_ = elementMasses(model_, consistentMass);
   massDamping_ = a0;
   stiffnessDamping_ = a1;
@@ -142,7 +156,7 @@ void StaticProblem::setDynamics(bool consistentMass, double a0, double a1) {
 void StaticProblem::addMassTimes(const std::vector<Vector6d>& rate, double scale,
                                  double tangentScale, double* residual, double* jacobian) const {
   const BlockGraph& g = map_.graph;
-  for (int e : map_.localElements) {
+  for (int e : localElements_) {
     const ElementMass& m = elementMass_[e];
     const BeamElement& element = model_.elements[e];
     for (int i = 0; i < 2; ++i) {
@@ -296,7 +310,7 @@ std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuratio
 }
 
 std::string StaticProblem::checkConverged(const Configuration& configuration) const {
-  const EvaluationContext context{model_, configuration, environment_, map_.localElements,
+  const EvaluationContext context{model_, configuration, environment_, localElements_,
                                   moduleLoadFactor_};
   std::string reason;
   for (const auto& module : modules_)

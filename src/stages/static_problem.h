@@ -112,6 +112,8 @@ class StaticProblem : public NonlinearProblem {
   // Every module's summary figures at a configuration.
   void addSummary(const Configuration& configuration, const std::vector<Vector6d>& reactions,
                   std::vector<SummaryLine>& lines) const;
+  // After elements were released (or their rest lengths changed): the element lists and the mass.
+  void refreshElements();
   // Every module's result columns at a configuration (full model, no partition).
   ElementResults elementResults(const Configuration& configuration) const;
 
@@ -143,9 +145,12 @@ class StaticProblem : public NonlinearProblem {
   std::vector<NodalConstraint> constraints_;
   std::vector<NodalLoad> loads_;
   std::vector<Eigen::Matrix3d> rotationTangent_;  // per overlap node
-  std::vector<int> allElements_;  // 0 .. n-1: results, commits and summaries see the whole model
+  // The active elements (BeamElement::active): this rank's, and all of them (results, commits and
+  // summaries see the whole model).
+  std::vector<int> localElements_, allElements_;
   const TimeStep* timeStep_ = nullptr;
   std::vector<ElementMass> elementMass_;
+  bool consistentMass_ = false;
   double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
   // The last evaluation in a time step: its increment and F (owned rows).
   std::vector<double> lastIncrement_, lastForce_;
