@@ -491,4 +491,14 @@ void StageWriter::finish() {
   }
 }
 
+void writeSummary(const std::string& outputDirectory, const std::vector<SummaryLine>& lines) {
+  std::string text = "label,value,unit\n";
+  for (const SummaryLine& line : lines) {
+    text += line.label + ",";
+    appendNumber(text, line.value);
+    text += "," + line.unit + "\n";
+  }
+  writeFileAtomically(fs::path(outputDirectory) / "summary.csv", text);
+}
+
 }  // namespace pipelay

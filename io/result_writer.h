@@ -29,6 +29,9 @@ struct StepRecord {
 // overwrite is true; creates it (and parents) otherwise.
 void prepareOutputDirectory(const std::string& directory, bool overwrite);
 
+// OUTDIR/summary.csv: label,value,unit of every line of the run's summary.
+void writeSummary(const std::string& outputDirectory, const std::vector<SummaryLine>& lines);
+
 class StageWriter {
  public:
   // stageIndex is 0-based; the stage folder is OUTDIR/<stageIndex+1, 2 digits>_<stageName>.

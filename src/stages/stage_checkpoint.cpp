@@ -7,6 +7,9 @@
 //   loads/{node,follower,value}                        nodal loads acting since the last stage
 //   module/<name>/<key>                                each module's history (PhysicsModule)
 //   summary/values, strings summary/{labels,units}     the finished stages' summary lines
+//   envelope/{min,max}, strings envelope/{labels,units} extremes over every step so far
+//   model/{rest_length,active}                         what winches and releases changed
+//   dynamic/winch_length                               the stage's winch (inside a stage)
 //   strings model, modules                             what the scene must match
 #include <algorithm>
 #include <cmath>
@@ -133,7 +136,27 @@ Checkpoint StageRunner::makeCheckpoint(int stage, const DynamicProgress* progres
     cp.integers["dynamic/iterations"] = progress->iterations;
     cp.integers["dynamic/cut_backs"] = progress->cutBacks;
     cp.integers["dynamic/attempt"] = progress->attempt;
+    cp.arrays["dynamic/winch_length"] = {progress->winchLength};
   }
+  std::vector<double> restLength, active;
+  for (const BeamElement& e : model_.elements) {
+    restLength.push_back(e.restLength);
+    active.push_back(e.active ? 1 : 0);
+  }
+  cp.arrays["model/rest_length"] = restLength;
+  cp.arrays["model/active"] = active;
+  std::vector<std::string> envelopeLabels, envelopeUnits;
+  std::vector<double> lows, highs;
+  for (const auto& [label, e] : envelope_) {
+    envelopeLabels.push_back(label);
+    envelopeUnits.push_back(e.unit);
+    lows.push_back(e.min);
+    highs.push_back(e.max);
+  }
+  cp.strings["envelope/labels"] = joined(envelopeLabels);
+  cp.strings["envelope/units"] = joined(envelopeUnits);
+  cp.arrays["envelope/min"] = lows;
+  cp.arrays["envelope/max"] = highs;
   std::vector<double> node, follower, value;
   for (const auto& [key, v] : loads_) {
     node.push_back(key.first);
@@ -238,6 +261,22 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
       throw CheckpointError(std::string("checkpoint: ") + e.what());
     }
   }
+  const std::vector<double>& restLength = array(cp, "model/rest_length", model_.elements.size());
+  const std::vector<double>& active = array(cp, "model/active", model_.elements.size());
+  for (size_t e = 0; e < model_.elements.size(); ++e) {
+    model_.elements[e].restLength = restLength[e];
+    model_.elements[e].active = active[e] != 0;
+  }
+  findOrphans(false);
+  envelope_.clear();
+  const std::vector<std::string> envelopeLabels = split(text(cp, "envelope/labels"));
+  const std::vector<std::string> envelopeUnits = split(text(cp, "envelope/units"));
+  const std::vector<double>& lows = array(cp, "envelope/min", envelopeLabels.size());
+  const std::vector<double>& highs = array(cp, "envelope/max", envelopeLabels.size());
+  if (envelopeUnits.size() != envelopeLabels.size())
+    throw CheckpointError("checkpoint: envelope units do not match");
+  for (size_t i = 0; i < envelopeLabels.size(); ++i)
+    envelope_[envelopeLabels[i]] = {lows[i], highs[i], envelopeUnits[i]};
   stageLines_.clear();
   const std::vector<std::string> labels = split(text(cp, "summary/labels"));
   const std::vector<std::string> units = split(text(cp, "summary/units"));
@@ -258,6 +297,7 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
     p.iterations = static_cast<int>(integer(cp, "dynamic/iterations"));
     p.cutBacks = static_cast<int>(integer(cp, "dynamic/cut_backs"));
     p.attempt = static_cast<int>(integer(cp, "dynamic/attempt"));
+    p.winchLength = array(cp, "dynamic/winch_length", 1)[0];
     resume_ = std::move(p);
   }
   return next;

@@ -95,7 +95,15 @@ std::vector<NodalConstraint> StageRunner::constraintsAt(const std::vector<Goal>&
                                                         double lambda, double time,
                                                         bool dynamic) const {
   std::vector<NodalConstraint> out;
+  for (int n = 0; n < model_.nodeCount(); ++n)
+    if (!orphan_.empty() && orphan_[n]) {  // left without elements: held where it is
+      NodalConstraint c;
+      c.node = n;
+      c.prescribed.fill(true);
+      out.push_back(c);
+    }
   for (const Goal& g : goals) {
+    if (!orphan_.empty() && orphan_[g.node]) continue;
     NodalConstraint c;
     c.node = g.node;
     const Eigen::Vector3d& x0 = stageStart_.position[g.node];
@@ -164,6 +172,7 @@ StageRunner::StageSetup StageRunner::beginStage(const StageSpec& stage, int inde
   if (mpiRank() == 0 && !options.outputDirectory.empty())
     setup.writer =
         std::make_unique<StageWriter>(options.outputDirectory, index, stage.name, scene_.output);
+  releaseSegments(stage);
   stageStart_ = configuration_;
   setup.goals = goals(stage);
   setup.target = stageLoads(stage);
@@ -179,6 +188,8 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
 
   // Module loads ramp in the first stage and act in full afterwards.
   auto moduleFactor = [&](double lambda) { return index == 0 ? lambda : 1.0; };
+  const int winch = stage.winch ? segmentIndex(stage.winch->segment) : -1;
+  const double winchStart = winch >= 0 ? segmentLength(winch) : 0;
   double lambda = 0, step = 1.0, lastStep = 0;
   std::vector<double> lastIncrement;  // of the last converged step in this stage
   int attempt = 0, steps = 0, iterations = 0, cutBacks = 0;
@@ -186,6 +197,7 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
   while (next < stage.loadFactors.size()) {
     const double goal = stage.loadFactors[next];
     const double trial = std::min(goal, lambda + step);
+    if (winch >= 0) setSegmentLength(winch, winchStart + trial * stage.winch->payOut);
     const auto constraints = constraintsAt(stageGoals, trial, configuration_.time, false);
     problem_.setStep(configuration_, moduleFactor(trial), constraints,
                      loadsAt(loads_, target, trial));
@@ -238,13 +250,17 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
     if (std::abs(lambda - goal) <= 1e-12) ++next;
 
     reactions_ = problem_.reactions(configuration_);
+    std::vector<SummaryLine> figures;
+    problem_.addSummary(configuration_, reactions_, figures);
+    addWinchFigures(stage, figures);
+    updateEnvelope(figures);
     if (writer) {
       ScopedTimer timer(timers_, "output");
       writer->writeFrame(lambda, model_, configuration_, problem_.elementResults(configuration_),
                          reactions_);
     }
   }
-  finishStage(stage, target, steps, iterations, writer.get());
+  finishStage(stage, target, 1.0, steps, iterations, writer.get());
 }
 
 std::map<StageRunner::LoadKey, Vector6d> StageRunner::stageLoads(const StageSpec& stage) const {
@@ -268,10 +284,16 @@ bool StageRunner::accept(const std::vector<double>& increment, SolveReport& repo
   return false;
 }
 
-void StageRunner::finishStage(const StageSpec& stage, std::map<LoadKey, Vector6d> target, int steps,
-                              int iterations, StageWriter* writer) {
-  for (const auto& [key, value] : loads_) target.try_emplace(key, Vector6d::Zero());
-  loads_ = target;
+void StageRunner::finishStage(const StageSpec& stage, const std::map<LoadKey, Vector6d>& target,
+                              double lambda, int steps, int iterations, StageWriter* writer) {
+  // The nodal loads now acting: the stage's, or as far as they had got when it stopped early.
+  std::map<LoadKey, Vector6d> acting;
+  for (const NodalLoad& load : loadsAt(loads_, target, lambda)) {
+    Vector6d v;
+    v << load.force, load.moment;
+    acting[{load.node, load.follower}] = v;
+  }
+  loads_ = acting;
   if (writer) {
     ScopedTimer timer(timers_, "output");
     writer->finish();
@@ -280,6 +302,7 @@ void StageRunner::finishStage(const StageSpec& stage, std::map<LoadKey, Vector6d
   // The modules' figures at the end of every stage (the lay figures of each phase, say).
   std::vector<SummaryLine> figures;
   problem_.addSummary(configuration_, reactions_, figures);
+  addWinchFigures(stage, figures);
   for (SummaryLine& line : figures) {
     line.label = "stage " + stage.name + " " + line.label;
     stageLines_.push_back(line);
@@ -292,6 +315,8 @@ void StageRunner::recordHistory(const StageSpec& stage, const std::vector<double
   // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
   std::vector<SummaryLine> figures;
   problem_.addSummary(configuration_, problem_.reactions(configuration_, &force), figures);
+  addWinchFigures(stage, figures);
+  updateEnvelope(figures);
   std::vector<std::string> names;
   std::vector<double> values;
   for (const SummaryLine& f : figures) {
@@ -323,6 +348,11 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   problem_.setDynamics(stage.consistentMass, stage.rayleighMass, stage.rayleighStiffness);
   double t0 = configuration_.time, t = 0, dt = stage.timeStep;
   int steps = 0, iterations = 0, cutBacks = 0, attempt = 0;
+  // A winch pays out at a constant rate: its length grows with each accepted step.
+  const int winch = stage.winch ? segmentIndex(stage.winch->segment) : -1;
+  const double winchSpeed =
+      !stage.winch ? 0.0 : stage.winch->bySpeed ? stage.winch->speed : stage.winch->payOut / stage.duration;
+  double winchLength = winch >= 0 ? segmentLength(winch) : 0;
   if (resume_) {
     // Picked up from a checkpoint inside this stage: its clock, step size and HHT history.
     stageStart_ = resume_->stageStart;
@@ -333,6 +363,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     iterations = resume_->iterations;
     cutBacks = resume_->cutBacks;
     attempt = resume_->attempt;
+    winchLength = resume_->winchLength;
     for (int r = 0; r < map_.graph.ownedCount(); ++r)
       for (int i = 0; i < 6; ++i)
         step.previousForce.push_back(resume_->previousForce[6 * map_.graph.ownedNodes[r] + i]);
@@ -355,6 +386,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     const double lambda = (t + h) / stage.duration;
     step.dt = h;
     step.time = t0 + t + h;
+    if (winch >= 0) setSegmentLength(winch, winchLength + winchSpeed * h);
     problem_.setStep(configuration_, 1.0, constraintsAt(stageGoals, lambda, step.time, true),
                      loadsAt(loads_, target, lambda));
     // Predictor: constant acceleration over the step.
@@ -391,13 +423,15 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     problem_.commit(configuration_);
     if (options.onStep) options.onStep(configuration_);
     step.previousForce = problem_.endForce(x, configuration_);
+    if (winch >= 0) winchLength += winchSpeed * h;
     t += h;
     ++steps;
     iterations += static_cast<int>(report.iterations.size());
     reports_.push_back(report);
     if (cutBacks > 0) dt = std::min(stage.timeStep, 2 * dt);  // grow back after a success
     cutBacks = 0;
-    const bool last = t >= stage.duration * (1 - 1e-12);
+    const bool stopped = stage.stopWhen && stopConditionMet(stage);
+    const bool last = stopped || t >= stage.duration * (1 - 1e-12);
     // On every rank: the figures need the reactions.
     recordHistory(stage, step.previousForce, writer.get());
     if (steps % stage.outputEvery == 0 || last) {
@@ -415,7 +449,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
                      (interval > 0 && std::floor(t / interval) > std::floor((t - h) / interval));
     if (due && !last && !checkpointDirectory_.empty()) {
       const DynamicProgress progress{t0, t, dt, steps, iterations, cutBacks, attempt,
-                                     allGather(step.previousForce), stageStart_};
+                                     allGather(step.previousForce), stageStart_, winchLength};
       char name[96];
       std::snprintf(name, sizeof name, "%02d_%s_step%07d.h5", index + 1, stage.name.c_str(), steps);
       writeCheckpointFile(checkpointDirectory_, name, index, &progress);
@@ -426,10 +460,99 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
         stageCheckpoints_.erase(stageCheckpoints_.begin());
       }
     }
+    if (stopped) {
+      if (root && !options.quiet)
+        std::printf("stage %s: stopped at t = %.6g s: %s %s %g m\n", stage.name.c_str(), step.time,
+                    stage.stopWhen->node.set.c_str(), stage.stopWhen->below ? "below" : "above",
+                    stage.stopWhen->height);
+      break;
+    }
   }
   problem_.setTimeStep(nullptr);
   problem_.setDynamics(false, 0, 0);
-  finishStage(stage, target, steps, iterations, writer.get());
+  finishStage(stage, target, std::min(1.0, t / stage.duration), steps, iterations, writer.get());
+}
+
+int StageRunner::segmentIndex(const std::string& name) const {
+  for (size_t i = 0; i < model_.segments.size(); ++i)
+    if (model_.segments[i].name == name) return static_cast<int>(i);
+  throw StageFailure("no segment named '" + name + "'");
+}
+
+double StageRunner::segmentLength(int segment) const {
+  const Segment& s = model_.segments[segment];
+  double length = 0;
+  for (int e = s.firstElement; e < s.firstElement + s.elementCount; ++e)
+    length += model_.elements[e].restLength;
+  return length;
+}
+
+void StageRunner::setSegmentLength(int segment, double length) {
+  const Segment& s = model_.segments[segment];
+  if (!(length > 0))
+    throw StageFailure("winch: segment '" + s.name + "' paid in to an unstretched length of " +
+                       std::to_string(length) + " m");
+  for (int e = s.firstElement; e < s.firstElement + s.elementCount; ++e)
+    model_.elements[e].restLength = length / s.elementCount;
+  problem_.refreshElements();  // the mass follows the length
+}
+
+void StageRunner::releaseSegments(const StageSpec& stage) {
+  for (const std::string& name : stage.release) {
+    const Segment& s = model_.segments[segmentIndex(name)];
+    for (int e = s.firstElement; e < s.firstElement + s.elementCount; ++e)
+      model_.elements[e].active = false;
+  }
+  if (!stage.release.empty()) findOrphans(true);
+}
+
+void StageRunner::findOrphans(bool atRest) {
+  orphan_.assign(model_.nodeCount(), 1);
+  for (const BeamElement& e : model_.elements)
+    if (e.active)
+      for (int node : e.node) orphan_[node] = 0;
+  for (int n = 0; n < model_.nodeCount() && atRest; ++n)
+    if (orphan_[n]) {
+      configuration_.velocity[n].setZero();
+      configuration_.acceleration[n].setZero();
+    }
+  problem_.refreshElements();
+}
+
+void StageRunner::addWinchFigures(const StageSpec& stage, std::vector<SummaryLine>& lines) const {
+  if (!stage.winch) return;
+  const Segment& s = model_.segments[segmentIndex(stage.winch->segment)];
+  const ElementResults results = problem_.elementResults(configuration_);
+  for (size_t c = 0; c < results.names.size(); ++c)
+    if (results.names[c] == "wall tension")
+      lines.push_back({"winch " + s.name + " tension",
+                       results.values[c][s.firstElement + s.elementCount - 1] / 1e3, "kN"});
+  lines.push_back({"winch " + s.name + " length", segmentLength(segmentIndex(s.name)), "m"});
+}
+
+bool StageRunner::stopConditionMet(const StageSpec& stage) const {
+  const StopCondition& c = *stage.stopWhen;
+  for (int n : nodes(c.node)) {
+    const double z = configuration_.position[n].z();
+    if (c.below ? z < c.height : z > c.height) return true;
+  }
+  return false;
+}
+
+void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures) {
+  auto add = [&](const std::string& label, double value, const std::string& unit) {
+    auto [it, fresh] = envelope_.try_emplace(label, Extremes{value, value, unit});
+    if (!fresh) {
+      it->second.min = std::min(it->second.min, value);
+      it->second.max = std::max(it->second.max, value);
+    }
+  };
+  const ElementResults results = problem_.elementResults(configuration_);
+  for (size_t c = 0; c < results.names.size(); ++c)
+    for (int e = 0; e < model_.elementCount(); ++e)
+      if (model_.elements[e].active) add(results.names[c], results.values[c][e], results.units[c]);
+  for (const SummaryLine& f : figures)
+    if (f.label.find(" node") == std::string::npos) add(f.label, f.value, f.unit);
 }
 
 std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
@@ -455,11 +578,18 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
     }
   }
   environment_.waves = sea;
-  return summary();
+  std::vector<SummaryLine> lines = summary();
+  if (mpiRank() == 0 && !options.outputDirectory.empty()) writeSummary(options.outputDirectory, lines);
+  return lines;
 }
 
 std::vector<SummaryLine> StageRunner::summary() const {
   std::vector<SummaryLine> lines = stageLines_;
+  // Over all stages: the extremes every accepted step reached.
+  for (const auto& [label, e] : envelope_) {
+    lines.push_back({"envelope max " + label, e.max, e.unit});
+    lines.push_back({"envelope min " + label, e.min, e.unit});
+  }
   const ElementResults results = problem_.elementResults(configuration_);
   for (size_t c = 0; c < results.names.size(); ++c) {
     const auto& v = results.values[c];

@@ -69,6 +69,11 @@ class StageRunner {
     int steps = 0, iterations = 0, cutBacks = 0, attempt = 0;
     std::vector<double> previousForce;  // F(x_n, v_n) of HHT, 6 per global node
     Configuration stageStart;           // what the stage's supports hold
+    double winchLength = 0;             // the stage's winch: its segment's unstretched length
+  };
+  struct Extremes {
+    double min = 0, max = 0;
+    std::string unit;
   };
 
   // The whole state in a checkpoint (collective: the HHT force is gathered), and back. `progress`:
@@ -94,8 +99,24 @@ class StageRunner {
   // Accepts a converged increment unless a module rejects the state it leads to; returns that
   // state through `next`.
   bool accept(const std::vector<double>& increment, SolveReport& report, Configuration& next);
-  void finishStage(const StageSpec& stage, std::map<LoadKey, Vector6d> target, int steps,
-                   int iterations, StageWriter* writer);
+  // lambda: how far the stage got (1, or less when stop_when ended it).
+  void finishStage(const StageSpec& stage, const std::map<LoadKey, Vector6d>& target, double lambda,
+                   int steps, int iterations, StageWriter* writer);
+  // Segments: index by name, unstretched length, and a winch's change of it (every element alike).
+  int segmentIndex(const std::string& name) const;
+  double segmentLength(int segment) const;
+  void setSegmentLength(int segment, double length);
+  // Takes the stage's `release` segments out: their elements stop acting, nodes left without
+  // any element are held where they are, at rest.
+  void releaseSegments(const StageSpec& stage);
+  // Marks the nodes no active element touches (and, with atRest, stops them).
+  void findOrphans(bool atRest);
+  // The winch's tension (the wall tension of its segment's last element) and length.
+  void addWinchFigures(const StageSpec& stage, std::vector<SummaryLine>& lines) const;
+  bool stopConditionMet(const StageSpec& stage) const;
+  // The envelope over every accepted step of every stage: extremes of the element results and of
+  // the modules' figures (top tension, touchdown, ...).
+  void updateEnvelope(const std::vector<SummaryLine>& figures);
   std::vector<Goal> goals(const StageSpec& stage) const;
   // The stage's prescribed DOF at load factor lambda (time: for a vessel-following node).
   std::vector<NodalConstraint> constraintsAt(const std::vector<Goal>& goals, double lambda,
@@ -122,6 +143,8 @@ class StageRunner {
   std::vector<SolveReport> reports_;
   std::vector<SummaryLine> stageLines_;
   std::optional<DynamicProgress> resume_;  // a dynamic stage to pick up in the middle
+  std::vector<char> orphan_;               // per node: no active element touches it
+  std::map<std::string, Extremes> envelope_;
   std::string checkpointDirectory_;        // empty: no checkpoints
   std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first
 };
