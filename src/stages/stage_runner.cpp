@@ -252,7 +252,7 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
     reactions_ = problem_.reactions(configuration_);
     std::vector<SummaryLine> figures;
     problem_.addSummary(configuration_, reactions_, figures);
-    addWinchFigures(stage, figures);
+    addWinchFigures(stage, reactions_, figures);
     updateEnvelope(figures);
     if (writer) {
       ScopedTimer timer(timers_, "output");
@@ -302,7 +302,7 @@ void StageRunner::finishStage(const StageSpec& stage, const std::map<LoadKey, Ve
   // The modules' figures at the end of every stage (the lay figures of each phase, say).
   std::vector<SummaryLine> figures;
   problem_.addSummary(configuration_, reactions_, figures);
-  addWinchFigures(stage, figures);
+  addWinchFigures(stage, reactions_, figures);
   for (SummaryLine& line : figures) {
     line.label = "stage " + stage.name + " " + line.label;
     stageLines_.push_back(line);
@@ -314,8 +314,9 @@ void StageRunner::recordHistory(const StageSpec& stage, const std::vector<double
                                 StageWriter* writer) {
   // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
   std::vector<SummaryLine> figures;
-  problem_.addSummary(configuration_, problem_.reactions(configuration_, &force), figures);
-  addWinchFigures(stage, figures);
+  const std::vector<Vector6d> reactions = problem_.reactions(configuration_, &force);
+  problem_.addSummary(configuration_, reactions, figures);
+  addWinchFigures(stage, reactions, figures);
   updateEnvelope(figures);
   std::vector<std::string> names;
   std::vector<double> values;
@@ -519,15 +520,28 @@ void StageRunner::findOrphans(bool atRest) {
   problem_.refreshElements();
 }
 
-void StageRunner::addWinchFigures(const StageSpec& stage, std::vector<SummaryLine>& lines) const {
+void StageRunner::addWinchFigures(const StageSpec& stage, const std::vector<Vector6d>& reactions,
+                                  std::vector<SummaryLine>& lines) const {
   if (!stage.winch) return;
-  const Segment& s = model_.segments[segmentIndex(stage.winch->segment)];
-  const ElementResults results = problem_.elementResults(configuration_);
-  for (size_t c = 0; c < results.names.size(); ++c)
-    if (results.names[c] == "wall tension")
-      lines.push_back({"winch " + s.name + " tension",
-                       results.values[c][s.firstElement + s.elementCount - 1] / 1e3, "kN"});
-  lines.push_back({"winch " + s.name + " length", segmentLength(segmentIndex(s.name)), "m"});
+  const int index = segmentIndex(stage.winch->segment);
+  const Segment& s = model_.segments[index];
+  const BeamElement& last = model_.elements[s.firstElement + s.elementCount - 1];
+  const int end = last.node[1];
+  const Eigen::Vector3d pull = reactions[end].head<3>();
+  double tension = 0;
+  if (pull.norm() > 0) {
+    // The reaction is the residual of the held node, F_int - F_ext: for a cable in tension it
+    // points out of the cable, along its last element.
+    const Eigen::Vector3d axis =
+        (configuration_.position[end] - configuration_.position[last.node[0]]).normalized();
+    tension = pull.dot(axis);
+  } else {
+    const ElementResults results = problem_.elementResults(configuration_);
+    for (size_t c = 0; c < results.names.size(); ++c)
+      if (results.names[c] == "wall tension") tension = results.values[c][s.firstElement + s.elementCount - 1];
+  }
+  lines.push_back({"winch " + s.name + " tension", tension / 1e3, "kN"});
+  lines.push_back({"winch " + s.name + " length", segmentLength(index), "m"});
 }
 
 bool StageRunner::stopConditionMet(const StageSpec& stage) const {

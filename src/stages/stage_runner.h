@@ -111,8 +111,11 @@ class StageRunner {
   void releaseSegments(const StageSpec& stage);
   // Marks the nodes no active element touches (and, with atRest, stops them).
   void findOrphans(bool atRest);
-  // The winch's tension (the wall tension of its segment's last element) and length.
-  void addWinchFigures(const StageSpec& stage, std::vector<SummaryLine>& lines) const;
+  // The winch's tension and its segment's unstretched length. The tension: the support's pull
+  // along the cable where the winch holds it (the segment's end node, prescribed: on the vessel),
+  // else the wall tension of the segment's last element.
+  void addWinchFigures(const StageSpec& stage, const std::vector<Vector6d>& reactions,
+                       std::vector<SummaryLine>& lines) const;
   bool stopConditionMet(const StageSpec& stage) const;
   // The envelope over every accepted step of every stage: extremes of the element results and of
   // the modules' figures (top tension, touchdown, ...).
