@@ -21,6 +21,7 @@ struct SectionSpec {
   // Overrides of the derived values; 0 means "derive from geometry and material".
   double EA = 0, EI = 0, GJ = 0, massPerLength = 0;
   double contentsDensity = 0;  // kg/m^3 of what fills the bore
+  bool cable = false;          // a wire rope: bending does not matter
 };
 
 // A part of a line with its own section (`segments:`): elements [firstElement, + elementCount).
@@ -66,6 +67,7 @@ struct WinchSpec {
   double payOut = 0;    // m over the stage
   double speed = 0;     // m/s (dynamic stages)
   bool bySpeed = false;
+  double ramp = 0;      // s: the speed builds up smoothly over this time (dynamic stages)
 };
 
 // Ends a dynamic stage early: when any node of the set gets below (or above) a height.
@@ -94,6 +96,7 @@ struct StageSpec {
   std::optional<WinchSpec> winch;
   std::vector<std::string> release;     // segments taken out of the model from this stage on
   std::optional<StopCondition> stopWhen;  // dynamic stages
+  std::optional<double> vesselSpeed;      // the vessel's forward speed from this stage on, m/s
 };
 
 struct OutputSpec {

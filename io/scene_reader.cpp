@@ -128,6 +128,9 @@ const std::vector<KeyDoc>& sectionKeys() {
       {"contents_density", "number, kg/m^3, optional, >= 0, default 0 (empty)",
        "Density of what fills the bore (its weight joins gravity, its pressure buoyancy); the sea "
        "water density for a flooded pipe."},
+      {"cable", "true/false, default false",
+       "A wire rope or chain (an A&R cable): its small EI only steadies the solve, so the checks "
+       "that reject sharply bent pipe elements do not apply to it."},
   };
   return keys;
 }
@@ -223,14 +226,18 @@ const std::vector<KeyDoc>& stageKeys() {
        "How the stage's loads and prescribed motions are ramped: N gives the factors 1/N, 2/N, "
        "..., "
        "1."},
-      {"winch", "map, optional: {segment: <line>.<segment>, pay_out: m} or {segment, speed: m/s}",
+      {"winch",
+       "map, optional: {segment: <line>.<segment>, pay_out: m} or {segment, speed: m/s, ramp: s}",
        "A winch at the segment's end (the line's end side) pays it out (> 0) or in (< 0): its "
        "unstretched length changes by pay_out over the stage, or at speed through a dynamic "
-       "stage; all its elements stretch alike (no remeshing). Its tension and length are "
-       "reported."},
+       "stage (reached smoothly over `ramp` seconds, as a winch accelerates); all its elements "
+       "stretch alike (no remeshing). Its tension and length are reported."},
       {"release", "list of segments, optional",
        "Segments taken out of the model from this stage on (an A&R cable let go): their "
        "elements no longer act and their other nodes stay where they are."},
+      {"vessel_speed", "number, m/s, optional",
+       "The vessel's steady forward speed from this stage on (the vessel module's `speed` until "
+       "then); it moves on from where it is."},
       {"stop_when", "map, optional (dynamic stages): {node: SET, z_below: m} or {node, z_above}",
        "Ends the stage early, once any node of the set is below (above) the height; loads and "
        "prescribed motions stay where they had got to."},
@@ -844,6 +851,9 @@ void Reader::readSections(const Field& top, Scene& scene) {
     spec.GJ = numberKey(s, "GJ", false, kPositive).value_or(0);
     spec.massPerLength = numberKey(s, "mass_per_length", false, kNonNegative).value_or(0);
     spec.contentsDensity = numberKey(s, "contents_density", false, kNonNegative).value_or(0);
+    Field cable = field(s, "cable");
+    if (cable.present)
+      if (std::optional<bool> v = boolean(cable)) spec.cable = *v;
     scene.sections.push_back(spec);
   }
 }
@@ -1012,7 +1022,7 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
   const bool dynamic = stage.type == "dynamic";
   Field winch = field(s, "winch");
   if (winch.present && expectMap(winch, "a map (segment, pay_out or speed)", false)) {
-    checkKeys(winch, {"segment", "pay_out", "speed"});
+    checkKeys(winch, {"segment", "pay_out", "speed", "ramp"});
     WinchSpec w;
     Field segment = required(winch, "segment");
     if (segment.present)
@@ -1030,12 +1040,24 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
     } else if (std::optional<double> v = number(payOut, Range{})) {
       w.payOut = *v;
     }
+    Field ramp = field(winch, "ramp");
+    if (ramp.present && !dynamic)
+      report(ramp, "is for dynamic stages");
+    else if (ramp.present)
+      if (std::optional<double> v = number(ramp, Range{0.0, false, kInf, false})) w.ramp = *v;
     stage.winch = w;
   }
   Field release = field(s, "release");
   if (release.present && expectList(release, "a list of segments", true))
     for (const Field& entry : items(release))
       if (std::optional<std::string> name = segmentName(entry)) stage.release.push_back(*name);
+  Field speed = field(s, "vessel_speed");
+  if (speed.present) {
+    bool vessel = false;
+    for (const auto& m : scene_->modules) vessel = vessel || m.first == "vessel";
+    if (!vessel) report(speed, "needs the vessel module (modules.vessel)");
+    if (std::optional<double> v = number(speed, Range{})) stage.vesselSpeed = *v;
+  }
   Field stop = field(s, "stop_when");
   if (stop.present && dynamic && expectMap(stop, "a map (node, z_below or z_above)", false)) {
     checkKeys(stop, {"node", "z_below", "z_above"});

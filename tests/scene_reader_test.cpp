@@ -329,7 +329,8 @@ TEST(SceneReader, UnknownKeyWithoutResemblanceListsTheValidOnes) {
       hasProblem(problemsOf(text), at(text, "colour") +
                                        ": sections[0].colour: unknown key (valid keys: name, "
                                        "outer_diameter, wall_thickness, youngs_modulus, "
-                                       "poisson_ratio, density, EA, EI, GJ, mass_per_length, contents_density)"));
+                                       "poisson_ratio, density, EA, EI, GJ, mass_per_length, contents_density, "
+                                       "cable)"));
 }
 
 TEST(SceneReader, UnknownModuleSuggestsACatalogueName) {

@@ -73,6 +73,8 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
 
 std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
   for (int e : c.elements) {
+    // A cable's bending stiffness only steadies the solve: how its ends turn does not matter.
+    if (c.model.sections[c.model.elements[e].section].cable) continue;
     const CorotationalResponse r = evaluate(c, e, false);
     // The sines of (3) alias: a triad turned 150 degrees from the element frame reads as 30. Past
     // 90 degrees between a nodal triad and the frame the element is not a pipe any more.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "module.h"
 #include "parameters.h"
@@ -19,9 +20,21 @@ class Vessel : public PhysicsModule {
   void addContributions(const EvaluationContext&, ContributionSink&) const override {}
   // Where the hang-off point is at time t, global axes.
   Eigen::Vector3d hangOff(double t) const { return motion_->pointMotion(hangOff_, t).position; }
+  // From time t on the vessel moves ahead at `speed`, from where its mean position is then (a box
+  // hull's RAOs are those of the new speed).
+  void changeSpeed(double speed, double t);
+  // The mean reference point at t = 0 and the speed (what changeSpeed changed).
+  void saveState(ModuleState& state) const override;
+  void restoreState(const ModuleState& state) override;
 
  private:
+  void build();
+
   Eigen::Vector3d hangOff_;
+  VesselPlacement placement_;
+  const WaveField* waves_ = nullptr;
+  std::optional<BoxHull> hull_;  // without an RAO table
+  RaoFunction table_;            // from rao_file
   std::unique_ptr<VesselMotion> motion_;
 };
 

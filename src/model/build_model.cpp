@@ -19,6 +19,7 @@ Model buildModel(const Scene& scene) {
     section.GJ = s.GJ;
     section.massPerLength = s.massPerLength;
     section.contentsDensity = s.contentsDensity;
+    section.cable = s.cable;
     section.deriveStiffness();
     model.sections.push_back(section);
   }

@@ -23,6 +23,7 @@ struct PipeSection {
   double EA = 0, EI = 0, GJ = 0;  // N, N m^2, N m^2 (derived or overridden)
   double massPerLength = 0;       // kg/m of the wall (derived or overridden)
   double contentsDensity = 0;     // kg/m^3 of what fills the bore (0: empty)
+  bool cable = false;             // a wire rope: no checks on its bending (CorotationalBeam)
 
   double outerArea() const;  // m^2, area enclosed by the outer surface
   double innerArea() const;  // m^2, bore area

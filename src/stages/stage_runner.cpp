@@ -8,6 +8,7 @@
 
 #include "catalogue.h"
 #include "vessel/vessel_module.h"
+#include "waves/wave_field.h"
 #include "waves/waves_module.h"
 #include "io/result_writer.h"
 #include "solver/parallel.h"
@@ -18,6 +19,8 @@ namespace {
 
 // A step is cut in half at most this many times before the stage is given up.
 constexpr int kMaxCutBacks = 10;
+// Floors of the step, as a share of a static stage and of a dynamic stage's time_step.
+constexpr double kMinLoadStep = 1e-9, kMinTimeStep = 1e-6;
 
 std::string describe(const SolveReport& r) {
   std::ostringstream s;
@@ -60,7 +63,7 @@ StageRunner::StageRunner(const Scene& scene, const Model& model, Timers& timers)
       problem_(model_, environment_, modules_, map_, timers),
       configuration_(Configuration::reference(model_)) {
   for (const auto& module : modules_)
-    if (const auto* vessel = dynamic_cast<const Vessel*>(module.get())) vessel_ = vessel;
+    if (auto* vessel = dynamic_cast<Vessel*>(module.get())) vessel_ = vessel;
   ScopedTimer timer(timers_, "solver setup");
   solver_ = std::make_unique<NewtonSolver>(problem_, scene.solver);
 }
@@ -172,7 +175,12 @@ StageRunner::StageSetup StageRunner::beginStage(const StageSpec& stage, int inde
   if (mpiRank() == 0 && !options.outputDirectory.empty())
     setup.writer =
         std::make_unique<StageWriter>(options.outputDirectory, index, stage.name, scene_.output);
-  releaseSegments(stage);
+  // What the stage changes when it starts (not when a checkpoint inside it is resumed: the
+  // checkpoint holds the changed state).
+  if (!resume_) {
+    releaseSegments(stage);
+    if (stage.vesselSpeed) vessel_->changeSpeed(*stage.vesselSpeed, configuration_.time);
+  }
   stageStart_ = configuration_;
   setup.goals = goals(stage);
   setup.target = stageLoads(stage);
@@ -225,11 +233,13 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
 
     if (!report.converged) {
       step = 0.5 * (trial - lambda);
-      if (++cutBacks > kMaxCutBacks) {
+      // Failures between successes can shrink the step without end: give up at a floor too.
+      if (++cutBacks > kMaxCutBacks || step < kMinLoadStep) {
         std::ostringstream s;
         s << "stage '" << stage.name << "': no convergence from load factor " << lambda << " to "
-          << trial << " after " << kMaxCutBacks << " cut-backs of the step; last attempt: "
-          << report.failure;
+          << trial << " after " << cutBacks << " cut-backs of the step"
+          << (step < kMinLoadStep ? " (the step fell below 1e-9 of the stage)" : "")
+          << "; last attempt: " << report.failure;
         throw StageFailure(s.str());
       }
       if (root && !options.quiet)
@@ -387,7 +397,10 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     const double lambda = (t + h) / stage.duration;
     step.dt = h;
     step.time = t0 + t + h;
-    if (winch >= 0) setSegmentLength(winch, winchLength + winchSpeed * h);
+    // The winch's pay-out over the step: its speed at the step's middle (ramped in smoothly).
+    const double payOut =
+        winch >= 0 ? winchSpeed * seaRamp(stage.winch->ramp, t + 0.5 * h).value * h : 0.0;
+    if (winch >= 0) setSegmentLength(winch, winchLength + payOut);
     problem_.setStep(configuration_, 1.0, constraintsAt(stageGoals, lambda, step.time, true),
                      loadsAt(loads_, target, lambda));
     // Predictor: constant acceleration over the step.
@@ -412,10 +425,12 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
       if (root && !options.quiet)
         std::printf("stage %s: t = %.6g s: %s; cutting the time step to %.6g s\n", stage.name.c_str(),
                     step.time, describe(report).c_str(), dt);
-      if (++cutBacks > kMaxCutBacks)
+      if (++cutBacks > kMaxCutBacks || dt < kMinTimeStep * stage.timeStep)
         throw StageFailure("stage '" + stage.name + "': no convergence at t = " +
-                           std::to_string(step.time) + " s after " + std::to_string(kMaxCutBacks) +
-                           " cut-backs of the time step; last attempt: " + report.failure);
+                           std::to_string(step.time) + " s after " + std::to_string(cutBacks) +
+                           " cut-backs of the time step" +
+                           (dt < kMinTimeStep * stage.timeStep ? " (down to 1e-6 of time_step)" : "") +
+                           "; last attempt: " + report.failure);
       continue;
     }
     problem_.newmarkRates(increment, next);
@@ -424,12 +439,12 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     problem_.commit(configuration_);
     if (options.onStep) options.onStep(configuration_);
     step.previousForce = problem_.endForce(x, configuration_);
-    if (winch >= 0) winchLength += winchSpeed * h;
+    winchLength += payOut;
     t += h;
     ++steps;
     iterations += static_cast<int>(report.iterations.size());
     reports_.push_back(report);
-    if (cutBacks > 0) dt = std::min(stage.timeStep, 2 * dt);  // grow back after a success
+    dt = std::min(stage.timeStep, 2 * dt);  // after a cut-back, grow back with every success
     cutBacks = 0;
     const bool stopped = stage.stopWhen && stopConditionMet(stage);
     const bool last = stopped || t >= stage.duration * (1 - 1e-12);

@@ -134,7 +134,7 @@ class StageRunner {
   Model model_;
   Environment environment_;  // the scene's, with the sea state of a `waves` module
   std::vector<std::unique_ptr<PhysicsModule>> modules_;
-  const class Vessel* vessel_ = nullptr;  // the `vessel` module, when the scene has one
+  class Vessel* vessel_ = nullptr;  // the `vessel` module, when the scene has one
   Timers& timers_;
   DofMap map_;
   StaticProblem problem_;
