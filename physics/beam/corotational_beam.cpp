@@ -112,8 +112,9 @@ void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResu
     moment2[e] = std::hypot(f[5], f[6]);
     const double maxMoment = std::max(moment1[e], moment2[e]);
     curvature[e] = section.EI > 0 ? maxMoment / section.EI : 0.0;
-    // The paper's "maximum strain": axial strain plus the bending strain at the outer fibre.
-    strain[e] = f[3] / section.EA + 0.5 * section.outerDiameter * curvature[e];
+    // The paper's "maximum strain": axial strain plus the bending strain at the outer fibre (not
+    // for a cable: its wires do not bend as one section).
+    strain[e] = f[3] / section.EA + (section.cable ? 0.0 : 0.5 * section.outerDiameter * curvature[e]);
   }
   results.addColumn("wall tension", "N", tension);
   results.addColumn("torsion", "N m", torsion);
