@@ -97,6 +97,7 @@ struct StageSpec {
   std::vector<std::string> release;     // segments taken out of the model from this stage on
   std::optional<StopCondition> stopWhen;  // dynamic stages
   std::optional<double> vesselSpeed;      // the vessel's forward speed from this stage on, m/s
+  std::vector<std::string> inactiveModules;  // modules of the scene that sit this stage out
 };
 
 struct OutputSpec {

@@ -235,6 +235,9 @@ const std::vector<KeyDoc>& stageKeys() {
       {"release", "list of segments, optional",
        "Segments taken out of the model from this stage on (an A&R cable let go): their "
        "elements no longer act and their other nodes stay where they are."},
+      {"inactive_modules", "list of module names, optional",
+       "Modules of the scene that sit this stage out (their history stays): hydrodynamics only in "
+       "the dynamic stages, say (not waves or vessel: they belong to the whole scene)."},
       {"vessel_speed", "number, m/s, optional",
        "The vessel's steady forward speed from this stage on (the vessel module's `speed` until "
        "then); it moves on from where it is."},
@@ -1051,6 +1054,23 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
   if (release.present && expectList(release, "a list of segments", true))
     for (const Field& entry : items(release))
       if (std::optional<std::string> name = segmentName(entry)) stage.release.push_back(*name);
+  Field off = field(s, "inactive_modules");
+  if (off.present && expectList(off, "a list of module names", true))
+    for (const Field& entry : items(off))
+      if (std::optional<std::string> name = string(entry)) {
+        bool named = false;
+        std::vector<std::string> names;
+        for (const auto& m : scene_->modules) {
+          named = named || m.first == *name;
+          names.push_back(m.first);
+        }
+        if (named && (*name == "waves" || *name == "vessel"))
+          report(entry, "the sea and the vessel belong to the whole scene; they cannot sit a stage out");
+        else if (named)
+          stage.inactiveModules.push_back(*name);
+        else
+          report(entry, "the scene has no module '" + *name + "' (modules: " + joinStrings(names, ", ") + ")");
+      }
   Field speed = field(s, "vessel_speed");
   if (speed.present) {
     bool vessel = false;

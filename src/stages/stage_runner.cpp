@@ -597,6 +597,7 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
     const StageSpec& stage = scene_.stages[i];
     const bool dynamic = stage.type == "dynamic";
     environment_.waves = dynamic ? sea : nullptr;
+    problem_.setInactiveModules(stage.inactiveModules);
     stageCheckpoints_.clear();
     if (dynamic) runDynamic(stage, static_cast<int>(i), options);
     else runStatic(stage, static_cast<int>(i), options);
@@ -607,6 +608,7 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
     }
   }
   environment_.waves = sea;
+  problem_.setInactiveModules({});
   std::vector<SummaryLine> lines = summary();
   if (mpiRank() == 0 && !options.outputDirectory.empty()) writeSummary(options.outputDirectory, lines);
   return lines;

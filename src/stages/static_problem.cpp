@@ -55,6 +55,7 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   const EvaluationContext context{model_, start_, environment_, localElements_,
                                   moduleLoadFactor_, 0.0, stepTime()};
   for (const auto& module : modules_) {
+    if (!active(*module)) continue;
     ScopedTimer timer(timers_, "module " + module->name());
     module->beginStep(context);
   }
@@ -100,6 +101,7 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   const EvaluationContext context{model_, trial, environment_, localElements_,
                                   moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
   for (const auto& module : modules_) {
+    if (!active(*module)) continue;
     ScopedTimer timer(timers_, "module " + module->name());
     module->addContributions(context, assembler_);
   }
@@ -314,7 +316,7 @@ std::string StaticProblem::checkConverged(const Configuration& configuration) co
                                   moduleLoadFactor_};
   std::string reason;
   for (const auto& module : modules_)
-    if (reason.empty()) reason = module->checkConverged(context);
+    if (reason.empty() && active(*module)) reason = module->checkConverged(context);
   // Every rank must take the same decision.
   const bool rejectedSomewhere = globalMax(reason.empty() ? 0.0 : 1.0) > 0;
   if (rejectedSomewhere && reason.empty()) reason = "a module on another rank rejected the state";
@@ -324,7 +326,8 @@ std::string StaticProblem::checkConverged(const Configuration& configuration) co
 void StaticProblem::commit(const Configuration& configuration) {
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
-  for (const auto& module : modules_) module->commit(context);
+  for (const auto& module : modules_)
+    if (active(*module)) module->commit(context);
 }
 
 void StaticProblem::addSummary(const Configuration& configuration,
@@ -332,14 +335,16 @@ void StaticProblem::addSummary(const Configuration& configuration,
                                std::vector<SummaryLine>& lines) const {
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
-  for (const auto& module : modules_) module->addSummary(context, reactions, lines);
+  for (const auto& module : modules_)
+    if (active(*module)) module->addSummary(context, reactions, lines);
 }
 
 ElementResults StaticProblem::elementResults(const Configuration& configuration) const {
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
   ElementResults results;
-  for (const auto& module : modules_) module->addElementResults(context, results);
+  for (const auto& module : modules_)
+    if (active(*module)) module->addElementResults(context, results);
   return results;
 }
 

@@ -10,6 +10,7 @@
 // gyroscopic term omega x J omega vanishes (see lumpedMass()).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <vector>
@@ -112,6 +113,11 @@ class StaticProblem : public NonlinearProblem {
   // Every module's summary figures at a configuration.
   void addSummary(const Configuration& configuration, const std::vector<Vector6d>& reactions,
                   std::vector<SummaryLine>& lines) const;
+  // Modules (by name) that sit out the steps to come; the others act. Their history stays.
+  void setInactiveModules(std::vector<std::string> names) { inactive_ = std::move(names); }
+  bool active(const PhysicsModule& module) const {
+    return std::find(inactive_.begin(), inactive_.end(), module.name()) == inactive_.end();
+  }
   // After elements were released (or their rest lengths changed): the element lists and the mass.
   void refreshElements();
   // Every module's result columns at a configuration (full model, no partition).
@@ -151,6 +157,7 @@ class StaticProblem : public NonlinearProblem {
   const TimeStep* timeStep_ = nullptr;
   std::vector<ElementMass> elementMass_;
   bool consistentMass_ = false;
+  std::vector<std::string> inactive_;
   double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
   // The last evaluation in a time step: its increment and F (owned rows).
   std::vector<double> lastIncrement_, lastForce_;
