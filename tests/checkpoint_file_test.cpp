@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,27 +23,6 @@ namespace pipelay {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh, empty folder under the system temp folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device device;
-    std::mt19937_64 random(device() ^ static_cast<unsigned long long>(
-                                          std::chrono::steady_clock::now().time_since_epoch().count()));
-    path_ = fs::temp_directory_path() / ("pipelay_checkpoint_" + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 std::vector<char> readBytes(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
@@ -157,7 +138,7 @@ std::vector<std::string> temporaryFiles(const fs::path& folder) {
 }
 
 TEST(CheckpointFile, RoundTripIsBitExact) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("state.h5");
   const Checkpoint written = sample();
   writeCheckpoint(path, written);
@@ -165,14 +146,14 @@ TEST(CheckpointFile, RoundTripIsBitExact) {
 }
 
 TEST(CheckpointFile, DefaultCheckpointRoundTrips) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("empty.h5");
   writeCheckpoint(path, Checkpoint());
   expectSame(Checkpoint(), readCheckpoint(path));
 }
 
 TEST(CheckpointFile, RewriteReplacesTheFileAndLeavesNoTemporary) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("state.h5");
   Checkpoint a = sample();
   a.stageName = "A";
@@ -187,7 +168,7 @@ TEST(CheckpointFile, RewriteReplacesTheFileAndLeavesNoTemporary) {
 }
 
 TEST(CheckpointFile, FailedWriteKeepsThePreviousFile) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("state.h5");
   const Checkpoint a = sample();
   writeCheckpoint(path, a);
@@ -199,7 +180,7 @@ TEST(CheckpointFile, FailedWriteKeepsThePreviousFile) {
 }
 
 TEST(CheckpointFile, WriteIntoMissingFolderNamesThePath) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("no/such/folder/state.h5");
   try {
     writeCheckpoint(path, sample());
@@ -210,7 +191,7 @@ TEST(CheckpointFile, WriteIntoMissingFolderNamesThePath) {
 }
 
 TEST(CheckpointFile, TruncatedFileIsRefused) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("state.h5");
   writeCheckpoint(path, sample());
   const std::string copy = dir.file("copy.h5");
@@ -222,7 +203,7 @@ TEST(CheckpointFile, TruncatedFileIsRefused) {
 }
 
 TEST(CheckpointFile, ForeignAndMissingFilesAreRefused) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string text = dir.file("scene.yaml");
   writeBytes(text, std::vector<char>(5000, 'y'));
   EXPECT_TRUE(contains(readError(text), text));
@@ -231,7 +212,7 @@ TEST(CheckpointFile, ForeignAndMissingFilesAreRefused) {
 }
 
 TEST(CheckpointFile, FlippedDataByteFailsTheChecksum) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("state.h5");
   const double marker = 0x1.23456789abcdep+3;
   Checkpoint checkpoint = sample();
@@ -253,7 +234,7 @@ TEST(CheckpointFile, FlippedDataByteFailsTheChecksum) {
 }
 
 TEST(CheckpointFile, OtherFormatVersionIsRefusedNamingBoth) {
-  TempDir dir;
+  TempDir dir("pipelay_checkpoint");
   const std::string path = dir.file("future.h5");
   Checkpoint checkpoint = sample();
   checkpoint.formatVersion = 99;

@@ -3,31 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "io/scene_reader.h"
 #include "model/build_model.h"
 #include "stages/stage_runner.h"
+#include "test_files.h"
 
 namespace pipelay {
 namespace {
 
 const std::string kScene = std::string(PIPELAY_SOURCE_DIR) + "/inputs/paper/jlay_dynamic_8_5.yaml";
-
-std::string sceneText() {
-  std::ifstream in(kScene);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
 
 struct LayRun {
   std::vector<Configuration> states;  // after every time step
@@ -57,7 +42,7 @@ TEST(JLayDynamic, SeaFromTheMirrorHeadingMirrorsTheLateralMotion) {
   // symmetric, the pipe lies in the x-z plane): u_y must change sign, u_x and u_z stay, at every
   // node and step: the paper's check that the lateral drift reverses, made exact. 40 s is past
   // the 20 s ramp, long enough for the touchdown zone to slide sideways.
-  std::string text = replaced(sceneText(), "duration: 180", "duration: 40");
+  std::string text = replaced(fileText(kScene), "duration: 180", "duration: 40");
   const LayRun a = run(text);
   const LayRun b = run(replaced(text, "direction: 110", "direction: 250"));
   ASSERT_EQ(a.states.size(), 400u);
@@ -77,7 +62,7 @@ TEST(JLayDynamic, SeaFromTheMirrorHeadingMirrorsTheLateralMotion) {
 }
 
 TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
-  const LayRun r = run(sceneText());
+  const LayRun r = run(fileText(kScene));
   ASSERT_EQ(r.states.size(), 1800u);  // no step failed for good
   // Newton on every step of the lay stage (the last 1800 reports): few iterations, quadratic
   // finish; the paper needs 2-3 per step.

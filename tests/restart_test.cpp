@@ -3,48 +3,21 @@
 // the checkpoints both runs write at the end of their last stage (positions, quaternions, rates,
 // the seabed's anchors, the sea, loads, summary).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "io/scene_reader.h"
 #include "model/build_model.h"
 #include "restart/checkpoint_file.h"
 #include "stages/stage_runner.h"
+#include "test_files.h"
 
 namespace pipelay {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fileText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  if (at == std::string::npos) throw std::logic_error("scene lacks '" + from + "'");
-  return text.replace(at, from.size(), to);
-}
-
-// A fresh folder under the system's temporary one, removed with the object.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("pipelay_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& child) const { return (path / child).string(); }
-};
 
 // Runs a scene into `out` (results and checkpoints), optionally from a checkpoint. `keep`: a folder
 // where every checkpoint is copied as soon as it exists (the runner keeps only the last two).
@@ -94,7 +67,7 @@ std::string jlay() {
 }
 
 TEST(Restart, JLayResumedInsideTheLayEndsBitForBitLikeTheUninterruptedRun) {
-  TempDir dir("restart_jlay");
+  TempDir dir("pipelay_restart_jlay");
   const std::string text = jlay();
   run(text, dir / "full");
   // The runner kept the last two in-stage checkpoints: steps 60 and 90.
@@ -123,7 +96,7 @@ TEST(Restart, JLayResumedInsideTheLayEndsBitForBitLikeTheUninterruptedRun) {
 }
 
 TEST(Restart, FromAStageBoundaryTheNextStagesRunAsInTheUninterruptedRun) {
-  TempDir dir("restart_boundary");
+  TempDir dir("pipelay_restart_boundary");
   const std::string text = jlay();
   run(text, dir / "full");
   const Checkpoint boundary = readCheckpoint(dir / "full/checkpoints/03_to_vessel_end.h5");
@@ -159,7 +132,7 @@ stages:
 )";
 
 TEST(Restart, RightAfterATimeStepCutBackTheRunResumesExactly) {
-  TempDir dir("restart_cutback");
+  TempDir dir("pipelay_restart_cutback");
   fs::create_directories(dir / "kept");
   run(kSwing, dir / "full", nullptr, "", dir / "kept");
   // The first checkpoint off the 0.25 s grid follows a cut-back.
@@ -180,7 +153,7 @@ TEST(Restart, RightAfterATimeStepCutBackTheRunResumesExactly) {
 }
 
 TEST(Restart, DamagedCheckpointIsRefusedAndThePreviousOneStillResumes) {
-  TempDir dir("restart_damaged");
+  TempDir dir("pipelay_restart_damaged");
   const std::string text = jlay();
   run(text, dir / "full");
   const std::string newest = dir / "full/checkpoints/04_lay_step0000090.h5";
@@ -210,7 +183,7 @@ std::string refusal(const std::string& text, const Checkpoint& checkpoint, const
 }
 
 TEST(Restart, CheckpointOfAnotherSceneOrModelIsRefusedWithWhatDiffers) {
-  TempDir dir("restart_refused");
+  TempDir dir("pipelay_restart_refused");
   const std::string text = jlay();
   run(text, dir / "full");
   const Checkpoint mid = readCheckpoint(dir / "full/checkpoints/04_lay_step0000060.h5");

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,34 +23,6 @@ namespace pipelay {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh, empty folder under the system temp folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device device;
-    std::mt19937_64 random(device() ^ static_cast<unsigned long long>(
-                                          std::chrono::steady_clock::now().time_since_epoch().count()));
-    path_ = fs::temp_directory_path() / ("pipelay_result_writer_" + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string readFile(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  EXPECT_TRUE(stream) << "cannot open " << path;
-  std::stringstream buffer;
-  buffer << stream.rdbuf();
-  return buffer.str();
-}
 
 struct Csv {
   std::vector<std::string> header;
@@ -80,7 +54,7 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 
 Csv readCsv(const fs::path& path) {
   Csv csv;
-  std::stringstream stream(readFile(path));
+  std::stringstream stream(fileText(path));
   std::string line;
   if (std::getline(stream, line)) csv.header = splitCsvLine(line);
   while (std::getline(stream, line)) {
@@ -186,7 +160,7 @@ StepRecord makeStep(int step, double loadFactor, bool converged, int iterations)
 }
 
 TEST(ResultWriter, CsvFilesRoundTripExactly) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   const Fixture f;
   OutputSpec spec;
   spec.csv = true;
@@ -282,7 +256,7 @@ TEST(ResultWriter, CsvFilesRoundTripExactly) {
 }
 
 TEST(ResultWriter, VtuFramesAreConsistentAndPvdListsThem) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   const Fixture f;
   OutputSpec spec;
   StageWriter writer(temp.path().string(), 0, "install", spec);
@@ -295,7 +269,7 @@ TEST(ResultWriter, VtuFramesAreConsistentAndPvdListsThem) {
   const fs::path stage = writer.directory();
   EXPECT_EQ(stage.filename(), "01_install");
 
-  const std::string vtu = readFile(stage / "frames" / "step_0003.vtu");
+  const std::string vtu = fileText(stage / "frames" / "step_0003.vtu");
   EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
   EXPECT_NE(vtu.find("NumberOfPoints=\"3\" NumberOfCells=\"2\""), std::string::npos);
   EXPECT_EQ(countOccurrences(vtu, "<DataArray"), countOccurrences(vtu, "</DataArray>"));
@@ -364,7 +338,7 @@ TEST(ResultWriter, VtuFramesAreConsistentAndPvdListsThem) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   }
 
-  const std::string pvd = readFile(stage / "install.pvd");
+  const std::string pvd = fileText(stage / "install.pvd");
   EXPECT_NE(pvd.find("<VTKFile type=\"Collection\""), std::string::npos);
   EXPECT_EQ(countOccurrences(pvd, "<DataSet "), 3);
   for (int s = 0; s < 3; ++s) {
@@ -379,7 +353,7 @@ TEST(ResultWriter, VtuFramesAreConsistentAndPvdListsThem) {
 }
 
 TEST(ResultWriter, CsvOffStillWritesConvergenceAndVtkOffWritesNoFrames) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   const Fixture f;
   OutputSpec spec;
   spec.csv = false;
@@ -399,7 +373,7 @@ TEST(ResultWriter, CsvOffStillWritesConvergenceAndVtkOffWritesNoFrames) {
 }
 
 TEST(ResultWriter, MismatchedElementColumnIsRejected) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   Fixture f;
   f.results.addColumn("strain", "-", {1.0});
   StageWriter writer(temp.path().string(), 0, "s", OutputSpec{});
@@ -408,7 +382,7 @@ TEST(ResultWriter, MismatchedElementColumnIsRejected) {
 }
 
 TEST(ResultWriter, PrepareOutputDirectoryGuardsExistingResults) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   const fs::path fresh = temp.path() / "a" / "b";
   EXPECT_NO_THROW(prepareOutputDirectory(fresh.string(), false));
   EXPECT_TRUE(fs::is_directory(fresh));
@@ -431,7 +405,7 @@ TEST(ResultWriter, PrepareOutputDirectoryGuardsExistingResults) {
 }
 
 TEST(ResultWriter, OverwriteReplacesStaleFramesOfTheStage) {
-  TempDir temp;
+  TempDir temp("pipelay_result_writer");
   const Fixture f;
   {
     StageWriter writer(temp.path().string(), 0, "lay", OutputSpec{});
@@ -446,7 +420,7 @@ TEST(ResultWriter, OverwriteReplacesStaleFramesOfTheStage) {
   EXPECT_TRUE(fs::exists(frames / "step_0001.vtu"));
   EXPECT_FALSE(fs::exists(frames / "step_0002.vtu"));
   EXPECT_FALSE(fs::exists(frames / "step_0003.vtu"));
-  EXPECT_EQ(countOccurrences(readFile(temp.path() / "01_lay" / "lay.pvd"), "<DataSet "), 1);
+  EXPECT_EQ(countOccurrences(fileText(temp.path() / "01_lay" / "lay.pvd"), "<DataSet "), 1);
 }
 
 }  // namespace

@@ -114,41 +114,35 @@ stages:
   return run.runner->reactions()[0][1];
 }
 
-TEST(Seabed, FrictionSticksBelowMuNAndSlipsAboveAlongTheClosedFormLoop) {
-  // Stick stiffness mu p = 5e4 N/m, slip force mu N = 1000 N: the spring to the anchor yields at
-  // 0.02 m. Out to +0.01 (stick), +0.05 (slip), back to 0 (reversed: unloads, then slips back),
-  // -0.05 (slip), +0.01 (slips forward again).
-  const std::vector<double> path{0.01, 0.05, 0.0, -0.05, 0.01};
-  const double stiffness = 0.5 * 1e5, slipForce = 0.5 * 1e5 * 0.02;
+// Coulomb's closed form along a path of lateral positions, segment by segment: a spring of
+// `stiffness` to an anchor that yields at `slipForce`, against the pipe's lateral reaction after
+// each stage (`friction`: more seabed keys).
+void expectCoulombLoop(const std::vector<double>& path, double stiffness, double slipForce,
+                       const std::string& friction = "") {
   double anchor = 0;
   for (size_t k = 0; k < path.size(); ++k) {
-    // Coulomb's closed form, segment by segment.
     double f = stiffness * (path[k] - anchor);
     if (std::abs(f) > slipForce) {
       f = std::copysign(slipForce, f);
       anchor = path[k] - f / stiffness;
     }
     const std::vector<double> prefix(path.begin(), path.begin() + k + 1);
-    EXPECT_NEAR(lateralReaction(prefix), f, 1e-6 * slipForce) << "after stage " << k;
+    EXPECT_NEAR(lateralReaction(prefix, friction), f, 1e-6 * slipForce) << "after stage " << k;
   }
+}
+
+TEST(Seabed, FrictionSticksBelowMuNAndSlipsAboveAlongTheClosedFormLoop) {
+  // Stick stiffness mu p = 5e4 N/m, slip force mu N = 1000 N: the spring to the anchor yields at
+  // 0.02 m. Out to +0.01 (stick), +0.05 (slip), back to 0 (reversed: unloads, then slips back),
+  // -0.05 (slip), +0.01 (slips forward again).
+  expectCoulombLoop({0.01, 0.05, 0.0, -0.05, 0.01}, 0.5 * 1e5, 0.5 * 1e5 * 0.02);
 }
 
 TEST(Seabed, MobilisationDistanceSetsWhereFrictionIsFullyMobilised) {
   // mu N = 1000 N mobilised after d_m = 0.03 m whatever the penalty: stick stiffness
   // mu N / d_m = 3.33e4 N/m. Out to +0.02 (stick), +0.05 (slip), back to 0 (unloads, slips back).
-  const std::vector<double> path{0.02, 0.05, 0.0};
-  const double slipForce = 0.5 * 1e5 * 0.02, stiffness = slipForce / 0.03;
-  double anchor = 0;
-  for (size_t k = 0; k < path.size(); ++k) {
-    double f = stiffness * (path[k] - anchor);
-    if (std::abs(f) > slipForce) {
-      f = std::copysign(slipForce, f);
-      anchor = path[k] - f / stiffness;
-    }
-    const std::vector<double> prefix(path.begin(), path.begin() + k + 1);
-    EXPECT_NEAR(lateralReaction(prefix, ", mobilisation_distance: 0.03"), f, 1e-6 * slipForce)
-        << "after stage " << k;
-  }
+  const double slipForce = 0.5 * 1e5 * 0.02;
+  expectCoulombLoop({0.02, 0.05, 0.0}, slipForce / 0.03, slipForce, ", mobilisation_distance: 0.03");
 }
 
 }  // namespace
