@@ -1044,8 +1044,8 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
       w.payOut = *v;
     }
     Field ramp = field(winch, "ramp");
-    if (ramp.present && !dynamic)
-      report(ramp, "is for dynamic stages");
+    if (ramp.present && !w.bySpeed)
+      report(ramp, "goes with speed (m/s), not with pay_out");
     else if (ramp.present)
       if (std::optional<double> v = number(ramp, Range{0.0, false, kInf, false})) w.ramp = *v;
     stage.winch = w;
@@ -1054,6 +1054,12 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
   if (release.present && expectList(release, "a list of segments", true))
     for (const Field& entry : items(release))
       if (std::optional<std::string> name = segmentName(entry)) stage.release.push_back(*name);
+  // A released segment is gone for the rest of the sequence: no winch can pay it out.
+  if (stage.winch && !stage.winch->segment.empty()) {
+    bool gone = contains(stage.release, stage.winch->segment);
+    for (const StageSpec& earlier : scene_->stages) gone = gone || contains(earlier.release, stage.winch->segment);
+    if (gone) report(winch, "segment '" + stage.winch->segment + "' is released by then");
+  }
   Field off = field(s, "inactive_modules");
   if (off.present && expectList(off, "a list of module names", true))
     for (const Field& entry : items(off))
@@ -1066,6 +1072,8 @@ void Reader::readInstallationKeys(const Field& s, StageSpec& stage) {
         }
         if (named && (*name == "waves" || *name == "vessel"))
           report(entry, "the sea and the vessel belong to the whole scene; they cannot sit a stage out");
+        else if (named && *name == "beam")
+          report(entry, "the beam is the pipe itself; it cannot sit a stage out");
         else if (named)
           stage.inactiveModules.push_back(*name);
         else
@@ -1603,7 +1611,17 @@ Scene parseSceneWithCatalogue(const std::string& text, const std::string& path,
   }
   std::vector<std::string> problems = reader.problems();
   if (!problems.empty()) throw SceneError(std::move(problems));
-  scene.hash = fnv1aHex(text);
+  // The scene is its text and the files it names (an RAO table): a checkpoint records both.
+  std::string content = text;
+  for (const auto& [name, parameters] : scene.modules)
+    for (const ModuleInfo& info : catalogue)
+      if (info.name == name)
+        for (const ParameterSpec& spec : info.parameters)
+          if (spec.kind == ParameterKind::File && parameters.has(spec.name)) {
+            std::ifstream file(parameters.string(spec.name), std::ios::binary);
+            content += std::string(std::istreambuf_iterator<char>(file), {});
+          }
+  scene.hash = fnv1aHex(content);
   return scene;
 }
 

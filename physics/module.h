@@ -53,7 +53,7 @@ struct EvaluationContext {
   // step, 0 in statics. A velocity-dependent force f(x, v) adds its stiffness df/dx plus
   // velocityFactor * df/dv (its damping) to the tangent. Configuration::velocity is the trial one.
   double velocityFactor = 0.0;
-  double time = 0.0;  // s, the time the state is at (0 in static stages)
+  double time = 0.0;  // s, the time the state is at (a static stage's: where the last one left it)
   // Rayleigh's stiffness-proportional damping a1 (s) of a dynamic stage: a module with an elastic
   // stiffness (the beam) adds a1 K v for the deformation rate of its elements.
   double stiffnessDamping = 0.0;

@@ -55,7 +55,12 @@ class Buoyancy : public PhysicsModule {
  private:
   BuoyancyOptions options_;
   StepSurface surface_;  // the surface over each element during a time step
-  std::vector<char> lineStart_, lineEnd_;  // per node: first / last node of a line
+  // Per node: first / last node of a line: where F_b3 (capped ends) acts. Not at a joint of two
+  // sections (a pipe and its A&R cable), whose step would carry P (A_1 - A_2) along the axis, nor
+  // at an end left by a release: put there as a follower load along the nodal axis, as F_b3 is,
+  // it made a pipe end free on the seabed flutter (Beck's column: the follower force ~40 kN at
+  // 50 m exceeds 20 EI / L^2) in the lay-down scene. Known gap: a conservative form is needed.
+  std::vector<char> lineStart_, lineEnd_;
 };
 
 }  // namespace pipelay

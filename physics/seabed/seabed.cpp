@@ -224,10 +224,10 @@ void Seabed::addElementResults(const EvaluationContext& c, ElementResults& resul
   const int nodes = c.model.nodeCount();
   std::vector<double> force(nodes, 0.0), tributary(nodes, 0.0);
   for (int n = 0; n < nodes; ++n) force[n] = contactAt(c, n).normalForce;
-  for (const BeamElement& e : c.model.elements)
-    for (int node : e.node) tributary[node] += 0.5 * e.restLength;
+  for (int e : c.elements)
+    for (int node : c.model.elements[e].node) tributary[node] += 0.5 * c.model.elements[e].restLength;
   std::vector<double> perMetre(c.model.elementCount());
-  for (int e = 0; e < c.model.elementCount(); ++e) {
+  for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
     perMetre[e] = 0.5 * (force[element.node[0]] / tributary[element.node[0]] +
                          force[element.node[1]] / tributary[element.node[1]]);
@@ -238,16 +238,22 @@ void Seabed::addElementResults(const EvaluationContext& c, ElementResults& resul
 void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>& reactions,
                         std::vector<SummaryLine>& lines) const {
   for (const Line& line : c.model.lines) {
+    // The top: the last node of the line's last element in play (an A&R cable let go no longer
+    // is the line's top).
+    int top = -1;
+    for (int e : c.elements)
+      if (c.model.elements[e].line == static_cast<int>(&line - c.model.lines.data()))
+        top = std::max(top, c.model.elements[e].node[1]);
+    if (top < 0) continue;
     double total = 0;
-    int touchdown = -1;  // the contact node nearest the top (the line's last node)
-    for (int n = line.firstNode; n <= line.lastNode; ++n) {
+    int touchdown = -1;  // the contact node nearest the top
+    for (int n = line.firstNode; n <= top; ++n) {
       const NodeContact contact = contactAt(c, n);
       total += contact.normalForce;
       if (contact.touching) touchdown = n;
     }
     if (touchdown < 0) continue;
     const std::string name = line.name + " ";
-    const int top = line.lastNode;
     const Eigen::Vector3d& xt = c.configuration.position[top];
     const Eigen::Vector3d& xd = c.configuration.position[touchdown];
     const Eigen::Vector3d axis = c.configuration.rotation[top] * Eigen::Vector3d::UnitX();

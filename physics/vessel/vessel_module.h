@@ -20,6 +20,8 @@ class Vessel : public PhysicsModule {
   void addContributions(const EvaluationContext&, ContributionSink&) const override {}
   // Where the hang-off point is at time t, global axes.
   Eigen::Vector3d hangOff(double t) const { return motion_->pointMotion(hangOff_, t).position; }
+  // Its velocity and acceleration too.
+  PointMotion hangOffMotion(double t) const { return motion_->pointMotion(hangOff_, t); }
   // From time t on the vessel moves ahead at `speed`, from where its mean position is then (a box
   // hull's RAOs are those of the new speed).
   void changeSpeed(double speed, double t);

@@ -134,7 +134,17 @@ int main(int argc, char** argv) {
 
     pipelay::Checkpoint checkpoint;
     if (!options.restart.empty()) {
-      checkpoint = pipelay::readCheckpoint(options.restart);  // on every rank: all restore it
+      // Every rank reads it (all restore it) and learns whether all could.
+      std::string problem;
+      try {
+        checkpoint = pipelay::readCheckpoint(options.restart);
+      } catch (const pipelay::CheckpointError& e) {
+        problem = e.what();
+      }
+      if (pipelay::globalMax(problem.empty() ? 0.0 : 1.0) > 0)
+        throw pipelay::CheckpointError(problem.empty() ? "cannot read checkpoint '" + options.restart +
+                                                             "' on another rank"
+                                                       : problem);
       run.restart = &checkpoint;
       run.fromStage = options.fromStage;
     }

@@ -219,6 +219,9 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
                             "); to go on with an edited scene, start one of its stages from a "
                             "stage's end with --from-stage NAME");
     next = cp.stageFinished ? cp.stageIndex + 1 : cp.stageIndex;
+    if (next >= static_cast<int>(scene_.stages.size()))
+      throw CheckpointError("checkpoint: written at the end of the scene's last stage ('" +
+                            cp.stageName + "'): nothing is left to run");
   } else {
     if (!cp.stageFinished)
       throw CheckpointError("checkpoint: --from-stage needs a checkpoint written at the end of a "

@@ -380,18 +380,39 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
         step.previousForce.push_back(resume_->previousForce[6 * map_.graph.ownedNodes[r] + i]);
     resume_.reset();
   } else {
-    // Start consistent with the state: M a0 = -F(x0) on the free DOF with mass (a static state
-    // in equilibrium under the same loads gives a0 = 0); prescribed DOF start at rest.
+    // Start consistent with the state: prescribed DOF move as the stage prescribes from its first
+    // instant (a node on the vessel with the vessel, a held one not at all: the last stage may
+    // have moved them otherwise); then M a0 = -F(x0) on the free DOF with mass (a static state in
+    // equilibrium under the same loads gives a0 = 0).
     const auto constraints0 = constraintsAt(stageGoals, 0.0, t0, true);
+    std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
+    for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
+    std::vector<Vector6d> prescribedAcceleration(model_.nodeCount(), Vector6d::Zero());
+    for (int n = 0; n < model_.nodeCount(); ++n)
+      for (int i = 0; i < 6; ++i)
+        if (prescribed[n][i]) configuration_.velocity[n][i] = 0;
+    for (const Goal& g : stageGoals) {
+      if (!orphan_.empty() && orphan_[g.node]) continue;
+      if (g.followVessel) {
+        const PointMotion m = vessel_->hangOffMotion(t0);
+        configuration_.velocity[g.node].head<3>() = m.velocity;
+        prescribedAcceleration[g.node].head<3>() = m.acceleration;
+      } else if (g.position) {
+        configuration_.velocity[g.node].head<3>() =
+            (*g.position - configuration_.position[g.node]) / stage.duration;
+      }
+    }
     problem_.setStep(configuration_, 1.0, constraints0, loadsAt(loads_, target, 0.0));
     step.previousForce = problem_.force(configuration_);
     const std::vector<double> f0 = allGather(step.previousForce);
-    std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
-    for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
     configuration_.acceleration = problem_.accelerations(f0, prescribed);
+    for (int n = 0; n < model_.nodeCount(); ++n)
+      for (int i = 0; i < 6; ++i)
+        if (prescribed[n][i]) configuration_.acceleration[n][i] = prescribedAcceleration[n][i];
   }
   problem_.setTimeStep(&step);
   const double interval = stage.checkpointInterval;
+  bool stopped = false;  // by stop_when
   while (t < stage.duration * (1 - 1e-12)) {
     const double h = std::min(dt, stage.duration - t);
     const double lambda = (t + h) / stage.duration;
@@ -446,7 +467,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     reports_.push_back(report);
     dt = std::min(stage.timeStep, 2 * dt);  // after a cut-back, grow back with every success
     cutBacks = 0;
-    const bool stopped = stage.stopWhen && stopConditionMet(stage);
+    stopped = stage.stopWhen && stopConditionMet(stage);
     const bool last = stopped || t >= stage.duration * (1 - 1e-12);
     // On every rank: the figures need the reactions.
     recordHistory(stage, step.previousForce, writer.get());
@@ -486,7 +507,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   }
   problem_.setTimeStep(nullptr);
   problem_.setDynamics(false, 0, 0);
-  finishStage(stage, target, std::min(1.0, t / stage.duration), steps, iterations, writer.get());
+  finishStage(stage, target, stopped ? t / stage.duration : 1.0, steps, iterations, writer.get());
 }
 
 int StageRunner::segmentIndex(const std::string& name) const {
@@ -623,7 +644,9 @@ std::vector<SummaryLine> StageRunner::summary() const {
   }
   const ElementResults results = problem_.elementResults(configuration_);
   for (size_t c = 0; c < results.names.size(); ++c) {
-    const auto& v = results.values[c];
+    std::vector<double> v;  // of the elements in play
+    for (int e = 0; e < model_.elementCount(); ++e)
+      if (model_.elements[e].active) v.push_back(results.values[c][e]);
     if (v.empty()) continue;
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
     lines.push_back({"max " + results.names[c], *hi, results.units[c]});

@@ -283,7 +283,9 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
 
 std::vector<double> StaticProblem::endForce(const std::vector<double>& solution,
                                             const Configuration& end) {
-  if (timeStep_ && solution == lastIncrement_) return lastForce_;
+  // Collective: every rank must reuse, or every rank evaluate.
+  const bool same = timeStep_ && solution == lastIncrement_;
+  if (globalMax(same ? 0.0 : 1.0) == 0) return lastForce_;
   return force(end);
 }
 
