@@ -15,6 +15,9 @@
 #   build/pipelay inputs/installation/abandonment_recovery.yaml -o out/ar
 #   build/pipelay inputs/installation/abandonment_recovery.yaml -o out/ar_recovered \
 #     --restart out/ar/checkpoints/05_leave_end.h5 --from-stage recover
+# Known gap (physics/buoyancy/buoyancy.h): the step between the pipe's and the wire's areas at their
+# joint carries no water pressure, so the pipe end acts as an open end and the winch tension is
+# too high by up to P (A_pipe - A_wire), about 36 kN at 45 m depth (on the safe side for the winch).
 title: "Abandonment and recovery of the J-lay pipe on its A&R cable"
 sections:
   - name: table4

@@ -18,6 +18,9 @@
 # are reported in convergence.csv.
 #
 # Run: build/pipelay inputs/installation/laydown.yaml
+# Known gap (physics/buoyancy/buoyancy.h): the step between the pipe's and the wire's areas at their
+# joint carries no water pressure, so the pipe end acts as an open end and the winch tension is
+# too high by up to P (A_pipe - A_wire), about 36 kN at 45 m depth (on the safe side for the winch).
 title: "Lay-down of the J-lay pipe on its A&R cable"
 sections:
   - name: table4
