@@ -161,7 +161,12 @@ const std::vector<ModuleInfo>& moduleCatalogue() {
         flag("area_mismatch", true, "the paper's area-mismatch force F_b4 (formulation.md (33))"),
         flag("capped_ends", true,
              "pressure on closed pipe ends F_b3 (false: open ends; then a submerged line no longer "
-             "gets exactly Archimedes' force)")},
+             "gets exactly Archimedes' force)"),
+        choice("model", {"pressure", "effective_tension"}, "pressure",
+               "pressure: the paper's pressure integration (the beam's axial force is the wall "
+               "tension); effective_tension: Archimedes' force as a vertical load per element "
+               "(the beam's axial force is the effective tension; conservative, and exact at "
+               "joints of sections; area_mismatch and capped_ends do not apply)")},
        {"gravity", "water_density", "surface_level"},
        [](const ModuleParameters& p, const Model& model, const Environment&) {
          return std::unique_ptr<PhysicsModule>(new Buoyancy(p, model));

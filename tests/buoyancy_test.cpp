@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "buoyancy/buoyancy.h"
+#include "io/scene_reader.h"
 #include "model/configuration.h"
+#include "scene_run.h"
 
 namespace pipelay {
 namespace {
@@ -57,6 +60,22 @@ TEST(Buoyancy, FullySubmergedLineOfAnyShapeGetsArchimedesForce) {
   }
 }
 
+TEST(Buoyancy, EffectiveTensionModelGivesArchimedesAsAVerticalLoadOnEveryElement) {
+  BuoyancyOptions effective;
+  effective.effectiveTension = true;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const RandomLine line(12, seed);
+    for (size_t e = 0; e + 1 < line.x.size(); ++e) {
+      const Vector12d f = elementBuoyancy(line.x[e], line.x[e + 1], line.axis[e], line.axis[e + 1],
+                                          kQb, 0.0, e == 0, e + 2 == line.x.size(), effective, nullptr);
+      const double archimedes = kQb * (line.x[e + 1] - line.x[e]).norm();
+      const Eigen::Vector3d sum = f.segment<3>(0) + f.segment<3>(6);
+      EXPECT_NEAR(sum.z(), archimedes, 1e-12 * archimedes);
+      EXPECT_NEAR(sum.head<2>().norm(), 0.0, 1e-12 * archimedes);
+    }
+  }
+}
+
 TEST(Buoyancy, WithoutAreaMismatchForceTheSumIsWrong) {
   // The paper's point (its Tables 2-3): without F_b4 the end faces of elements meeting at unequal
   // angles do not cancel. At 2000 m the pressure makes this large.
@@ -82,8 +101,9 @@ TEST(Buoyancy, TangentMatchesCentralDifferenceIncludingSurfaceCrossing) {
   const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}};
   for (const auto& z : depths)
     for (bool moments : {true, false})
-      for (bool mismatch : {true, false}) {
-        const BuoyancyOptions o{moments, mismatch, true};
+      for (bool mismatch : {true, false})
+      for (bool effective : {false, true}) {  // pressure, and the effective-tension model
+        const BuoyancyOptions o{moments, mismatch, true, effective};
         const Eigen::Vector3d x1(u(rng), u(rng), z[0]), x2(8 + u(rng), 2 * u(rng), z[1]);
         const Eigen::Vector3d chord = (x2 - x1).normalized();
         const Eigen::Vector3d a1 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
@@ -103,6 +123,39 @@ TEST(Buoyancy, TangentMatchesCentralDifferenceIncludingSurfaceCrossing) {
         }
         EXPECT_LT((fd - K).norm(), 1e-6 * scale + 1e-6) << "z " << z[0] << " " << z[1];
       }
+}
+
+TEST(Buoyancy, EffectiveTensionModelGetsArchimedesAcrossAJointOfTwoSections) {
+  // A pipe (100 m, D = 0.32385 m) and a wire (50 m, D = 0.064 m) in one line inclined at 30
+  // degrees, submerged and held at every node: the supports hold exactly Archimedes' force on the
+  // displaced volume, vertical. (The pressure model leaves the step between the two areas out;
+  // see buoyancy.h.)
+  const double c = std::cos(kPi / 6), s = std::sin(kPi / 6);
+  char end[96];
+  std::snprintf(end, sizeof end, "[%.17g, 0, %.17g]", 150 * c, -100 + 150 * s);
+  const std::string text = R"(
+sections:
+  - {name: pipe, outer_diameter: 0.32385, wall_thickness: 0.0175, youngs_modulus: 207.0e9,
+     poisson_ratio: 0.3, density: 7700}
+  - {name: wire, outer_diameter: 0.064, wall_thickness: 0.0319, youngs_modulus: 1.0e11,
+     poisson_ratio: 0.3, density: 7850, cable: true}
+lines:
+  - name: line
+    start: [0, 0, -100]
+    end: )" + std::string(end) + R"(
+    segments:
+      - {name: pipe, section: pipe, length: 100, elements: 10}
+      - {name: wire, section: wire, length: 50, elements: 5}
+modules: {beam: {}, buoyancy: {model: effective_tension}}
+stages:
+  - name: hold
+    boundary_conditions:
+      - {node: line.all, fix: all}
+)";
+  SceneRun run(parseScene(text, "joint.yaml"));
+  const double archimedes = 1025 * 9.81 * 0.25 * kPi * (0.32385 * 0.32385 * 100 + 0.064 * 0.064 * 50);
+  EXPECT_NEAR(run.figures.at("reaction line.all Fz"), -archimedes, 1e-9 * archimedes);
+  EXPECT_NEAR(run.figures.at("reaction line.all Fx"), 0.0, 1e-9 * archimedes);
 }
 
 TEST(Buoyancy, ForcesAreContinuousAsANodeCrossesTheSurface) {

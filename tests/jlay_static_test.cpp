@@ -71,3 +71,25 @@ TEST(JlayStatic, OneLargeStepIsCutBackAndAgreesWithFineSteps) {
 
 }  // namespace
 }  // namespace pipelay
+
+namespace pipelay {
+namespace {
+
+TEST(JLayStatic, EffectiveTensionBuoyancyGivesThePressureModelsLay) {
+  // Sparks: a pipe's equilibrium under hydrostatic pressure is that under the effective tension
+  // with Archimedes as a vertical load. The two buoyancy models must give the same J-lay; they
+  // differ in the discretisation only (top tension 6e-6, strain 1e-5 apart here).
+  Scene pressure = jlay();
+  Scene effective = jlay();
+  for (auto& [name, parameters] : effective.modules)
+    if (name == "buoyancy") parameters.set("model", std::string("effective_tension"));
+  SceneRun a(pressure), b(effective);
+  EXPECT_NEAR(b.figures.at("pipe top tension"), a.figures.at("pipe top tension"),
+              1e-4 * a.figures.at("pipe top tension"));
+  EXPECT_NEAR(b.figures.at("pipe departure angle"), a.figures.at("pipe departure angle"), 1e-3);
+  EXPECT_NEAR(b.figures.at("max strain"), a.figures.at("max strain"), 1e-3 * a.figures.at("max strain"));
+  EXPECT_EQ(b.figures.at("pipe touchdown node"), a.figures.at("pipe touchdown node"));
+}
+
+}  // namespace
+}  // namespace pipelay

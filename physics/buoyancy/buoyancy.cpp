@@ -13,12 +13,23 @@ namespace {
 using D = Dual<12>;
 using DV = DualVector3<12>;
 
+// The values of [F1 M1 F2 M2] and, when asked, their derivatives.
+Vector12d result(const DV (&F)[4], Matrix12d* dF) {
+  Vector12d out;
+  for (int b = 0; b < 4; ++b)
+    for (int i = 0; i < 3; ++i) {
+      out[3 * b + i] = F[b].c[i].v;
+      if (dF) dF->row(3 * b + i) = F[b].c[i].g.transpose();
+    }
+  return out;
+}
+
 }  // namespace
 
 Vector12d elementBuoyancy(const Eigen::Vector3d& x1In, const Eigen::Vector3d& x2In,
                           const Eigen::Vector3d& axis1, const Eigen::Vector3d& axis2, double qb,
                           double surface, bool firstIsEnd, bool lastIsEnd,
-                          const BuoyancyOptions& options, Matrix12d* dF) {
+                          const BuoyancyOptions& options, Matrix12d* dF, double restLength) {
   const DV x1 = DV::perturbed(x1In, 0), x2 = DV::perturbed(x2In, 6);
   const DV t1 = DV::spun(axis1, 3), u1 = DV::spun(axis2, 9);
   const DV chord = x2 - x1;
@@ -30,16 +41,21 @@ Vector12d elementBuoyancy(const Eigen::Vector3d& x1In, const Eigen::Vector3d& x2
   // F_b1: q_b (k - (k.e1) e1) per metre on the wet part, i.e. q_bar e_n of (22) without dividing
   // by |k - (k.e1) e1| (so a vertical element is no special case); moments about e1 x e_n.
   const SubmersionFactors<12> f = submersionFactors(h1, h2);
-  const DV normal = k - e1.c[2] * e1;
+  // The effective-tension model takes the whole vertical q_b k per metre (see buoyancy.h).
+  const DV normal = options.effectiveTension ? k : k - e1.c[2] * e1;
   const DV momentAxis = cross(e1, normal);
   DV F[4];
-  F[0] = (D(qb) * f.b1 * L) * normal;
-  F[2] = (D(qb) * f.b2 * L) * normal;
+  // The effective-tension model loads the reference volume (a dead load, like gravity, so that
+  // it does work only through the motion); the pressure model the current one.
+  const D Lq = options.effectiveTension && restLength > 0 ? D(restLength) : L;
+  F[0] = (D(qb) * f.b1 * Lq) * normal;
+  F[2] = (D(qb) * f.b2 * Lq) * normal;
   if (options.moments) {
-    F[1] = (D(qb) * f.bm1 * L * L) * momentAxis;
-    F[3] = (D(qb) * f.bm2 * L * L) * momentAxis;
+    F[1] = (D(qb) * f.bm1 * Lq * Lq) * momentAxis;
+    F[3] = (D(qb) * f.bm2 * Lq * Lq) * momentAxis;
   }
 
+  if (options.effectiveTension) return result(F, dF);
   // Pressure terms at the nodes, P = q_b h where the node is under water.
   const D P1 = D(qb) * max0(h1), P2 = D(qb) * max0(h2);
   const D c1 = dot(t1, e1), c2 = dot(u1, e1);
@@ -56,13 +72,7 @@ Vector12d elementBuoyancy(const Eigen::Vector3d& x1In, const Eigen::Vector3d& x2
     F[2] = F[2] - (P2 * (D(1.0) / c2 - D(1.0))) * u1;
   }
 
-  Vector12d out;
-  for (int b = 0; b < 4; ++b)
-    for (int i = 0; i < 3; ++i) {
-      out[3 * b + i] = F[b].c[i].v;
-      if (dF) dF->row(3 * b + i) = F[b].c[i].g.transpose();
-    }
-  return out;
+  return result(F, dF);
 }
 
 Buoyancy::Buoyancy(const ModuleParameters& p, const Model& model)
@@ -70,6 +80,7 @@ Buoyancy::Buoyancy(const ModuleParameters& p, const Model& model)
   options_.moments = p.boolean("moments");
   options_.areaMismatch = p.boolean("area_mismatch");
   options_.cappedEnds = p.boolean("capped_ends");
+  options_.effectiveTension = p.string("model") == "effective_tension";
   for (const Line& line : model.lines) {
     lineStart_[line.firstNode] = 1;
     lineEnd_[line.lastNode] = 1;
@@ -94,7 +105,7 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
     const Vector12d F = elementBuoyancy(c.configuration.position[a], c.configuration.position[b],
                                         axisA, axisB, qb, surface, lineStart_[a] != 0,
                                         lineEnd_[b] != 0, options_,
-                                        sink.wantsTangent() ? &dF : nullptr);
+                                        sink.wantsTangent() ? &dF : nullptr, element.restLength);
     // The residual carries -F_ext.
     const Vector12d residual = -F;
     const Matrix12d tangent = -dF;
@@ -105,7 +116,10 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
 void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const auto wall = std::find(results.names.begin(), results.names.end(), "wall tension");
   if (wall == results.names.end()) return;  // no beam, no tension to correct
-  const std::vector<double>& tension = results.values[wall - results.names.begin()];
+  std::vector<double>& tension = results.values[wall - results.names.begin()];
+  const auto strainColumn = std::find(results.names.begin(), results.names.end(), "strain");
+  std::vector<double>* strain =
+      strainColumn == results.names.end() ? nullptr : &results.values[strainColumn - results.names.begin()];
   std::vector<double> effective(tension.size());
   const Environment& env = c.environment;
   for (int e : c.elements) {
@@ -115,7 +129,13 @@ void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& res
                                c.configuration.position[element.node[1]].z());
     const double depth = std::max(0.0, env.surfaceLevel - zMid);
     const double qb = env.gravity * (s.outerArea() * env.waterDensity - s.innerArea() * s.contentsDensity);
-    effective[e] = tension[e] + qb * depth;
+    if (options_.effectiveTension) {  // the beam carries the effective tension
+      effective[e] = tension[e];
+      tension[e] -= qb * depth;
+      if (strain) (*strain)[e] -= qb * depth / s.EA;  // the wall's strain
+    } else {
+      effective[e] = tension[e] + qb * depth;
+    }
   }
   results.addColumn("effective tension", "N", effective);
 }

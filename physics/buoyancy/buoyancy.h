@@ -18,6 +18,17 @@
 //  - The capped end pushes along the end node's axis t1 (the end face is perpendicular to the pipe's
 //    end tangent), not along the last chord e1.
 // Pressure terms use h_i only where node i is submerged; elements in air get nothing.
+//
+// `model: effective_tension` instead puts Archimedes' force on each element's wet part as a
+// vertical load, q_b L k with the same submersion factors and moments, and nothing at the nodes:
+// the effective-tension formulation of cable and riser codes (Sparks). The beam's axial force is
+// then the effective tension (the module reports the wall tension as T_e - q_b h). A conservative
+// load: no follower end caps, and a joint of two sections (pipe and A&R cable) needs nothing
+// special; the wall strain it implies differs by q_b h / EA (1e-5 for the J-lay pipe). Tested:
+// Archimedes for any shape and across joints, its tangent, and the paper's static J-lay (top
+// tension within 1e-5 of the pressure model's). Not yet understood: in the lay-down scene's
+// release stage the laid pipe keeps a compressive effective force and goes on oscillating, where
+// the pressure model settles flat; the installation scenes therefore keep the pressure model.
 #pragma once
 
 #include <vector>
@@ -32,15 +43,18 @@ struct BuoyancyOptions {
   bool moments = true;       // the paper's buoyancy moments (bm1, bm2 in F_b1)
   bool areaMismatch = true;  // F_b4
   bool cappedEnds = true;    // F_b3 at the line ends (false: open ends, as the paper's 8.1 figure)
+  bool effectiveTension = false;  // a vertical q_b L k per element instead of the pressure terms
 };
 
 // The buoyancy force (external, N and N m) on one element's nodes [F1 M1 F2 M2], and when dF is
 // given its derivative with respect to [du1 w1 du2 w2] (w: spins). qb: N/m; surface: z of the
-// water surface; firstIsEnd/lastIsEnd: the element's nodes are capped pipe ends.
+// water surface; firstIsEnd/lastIsEnd: the element's nodes are capped pipe ends; restLength: the
+// effective-tension model's reference length (0: the current one).
 Vector12d elementBuoyancy(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                           const Eigen::Vector3d& axis1, const Eigen::Vector3d& axis2, double qb,
                           double surface, bool firstIsEnd, bool lastIsEnd,
-                          const BuoyancyOptions& options, Matrix12d* dF);
+                          const BuoyancyOptions& options, Matrix12d* dF,
+                          double restLength = 0);
 
 class Buoyancy : public PhysicsModule {
  public:
