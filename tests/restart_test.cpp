@@ -200,8 +200,9 @@ TEST(Restart, CheckpointOfAnotherSceneOrModelIsRefusedWithWhatDiffers) {
   const std::string message = refusal(finer, end, "lay", dir / "d");
   EXPECT_NE(message.find("21 nodes, 20 elements"), std::string::npos) << message;
   EXPECT_NE(message.find("41 nodes, 40 elements"), std::string::npos) << message;
-  // The edited scene itself is accepted from the stage boundary.
+  // The edited scene itself is accepted from the stage boundary, also with another sea.
   EXPECT_EQ(refusal(edited, end, "lay", dir / "e"), "(accepted)");
+  EXPECT_EQ(refusal(replaced(text, "hs: 3.0", "hs: 2.0"), end, "lay", dir / "f"), "(accepted)");
 }
 
 }  // namespace

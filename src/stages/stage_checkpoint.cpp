@@ -258,6 +258,9 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
     for (const auto& [name, values] : cp.arrays)
       if (name.compare(0, prefix.size(), prefix) == 0) state[name.substr(prefix.size())] = values;
     if (std::find(saved.begin(), saved.end(), module->name()) == saved.end()) continue;
+    // The sea's stored components only check a recovery; a stage of an edited scene may bring
+    // another sea.
+    if (!fromStage.empty() && module->name() == "waves") continue;
     try {
       module->restoreState(state);
     } catch (const std::runtime_error& e) {
