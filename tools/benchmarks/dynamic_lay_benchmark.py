@@ -28,8 +28,12 @@ def run(pipelay, text, workdir, tag):
     with open(scene, "w") as f:
         f.write(text)
     start = time.perf_counter()
-    out = subprocess.run([pipelay, scene, "--quiet", "-o", os.path.join(workdir, tag)],
-                         check=True, capture_output=True, text=True).stdout
+    done = subprocess.run([pipelay, scene, "--quiet", "-o", os.path.join(workdir, tag)],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise SystemExit("%s: pipelay exited with %d: %s" % (tag, done.returncode, last[:400]))
+    out = done.stdout
     wall = time.perf_counter() - start
     timers = dict(re.findall(r"^time (.+?): ([0-9.eE+-]+) s", out, re.M))
     return wall, {k: float(v) for k, v in timers.items()}
