@@ -12,10 +12,12 @@ benchmark node).
 """
 import argparse
 import csv
+import math
 import os
 import subprocess
-import sys
 import tempfile
+
+from plotting import pyplot
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOP = os.path.dirname(HERE)
@@ -79,15 +81,7 @@ def main():
     for label, _, _ in VARIANTS:
         print("%s: error at the free end %.3e" % (label, errors[label][max(errors[label])]))
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        import math
-    except ImportError:  # pyenv's python has no matplotlib: Debian's has
-        if sys.executable != "/usr/bin/python3" and os.path.exists("/usr/bin/python3"):
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-        raise
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for (label, _, _), style in zip(VARIANTS, ["o-", "s--", "^-", "v--"]):
         s = sorted(errors[label])

@@ -10,6 +10,8 @@ import csv
 import os
 import sys
 
+from plotting import pyplot
+
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -17,14 +19,7 @@ def main():
     parser.add_argument("-o", "--output")
     parser.add_argument("--columns", nargs="*", default=[])
     args = parser.parse_args()
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:  # pyenv's python has no matplotlib: Debian's has
-        if sys.executable != "/usr/bin/python3" and os.path.exists("/usr/bin/python3"):
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-        raise
+    plt = pyplot()
     with open(os.path.join(args.stage, "history.csv")) as f:
         rows = list(csv.DictReader(f))
     if not rows:

@@ -16,28 +16,10 @@ import math
 import os
 import sys
 
+from plotting import pyplot
 
-def _import_or_reexec():
-    """numpy and matplotlib, or a re-run under the system python that has them."""
-    try:
-        import numpy  # noqa: F401
-        import matplotlib  # noqa: F401
-    except ImportError as error:
-        system = "/usr/bin/python3"
-        if os.path.exists(system) and os.path.realpath(sys.executable) != os.path.realpath(system) \
-                and not os.environ.get("PLOT_STAGE_REEXEC"):
-            os.environ["PLOT_STAGE_REEXEC"] = "1"
-            os.execv(system, [system] + sys.argv)
-        sys.exit(f"plot_stage: {error}; install python3-numpy and python3-matplotlib")
-
-
-_import_or_reexec()
-
-import numpy as np  # noqa: E402
-import matplotlib  # noqa: E402
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = pyplot("numpy")
+import numpy as np  # noqa: E402  (after pyplot: it re-runs the script where numpy is)
 
 # Columns of elements.csv that describe the element rather than a result.
 ELEMENT_KEYS = {"element", "line", "node1", "node2", "arc_length_mid_m"}
