@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "test_files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -107,16 +109,11 @@ TEST(Cli, SummaryReportsFiguresAndWhereTimeWent) {
 
 namespace {
 
-std::string fileBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 TEST(Cli, RestartInAFreshProcessReproducesTheRunAndNeverOverwritesResults) {
   // The dynamic J-lay shortened to 5 s, a checkpoint every 20 steps.
   const fs::path dir = freshFolder("restart");
   fs::create_directories(dir);
-  std::string text = fileBytes(scene("paper/jlay_dynamic_8_5.yaml"));
+  std::string text = pipelay::fileText(scene("paper/jlay_dynamic_8_5.yaml"));
   text.replace(text.find("duration: 180"), 13, "duration: 5\n    checkpoint_every: 20");
   std::ofstream(dir / "lay.yaml") << text;
   const std::string lay = (dir / "lay.yaml").string();
@@ -126,18 +123,18 @@ TEST(Cli, RestartInAFreshProcessReproducesTheRunAndNeverOverwritesResults) {
   ASSERT_TRUE(fs::exists(checkpoint));
 
   // Into the folder of the first run: refused, nothing touched.
-  const std::string before = fileBytes(dir / "full/04_lay/nodes.csv");
+  const std::string before = pipelay::fileText(dir / "full/04_lay/nodes.csv");
   const Result clash = run(kBinary + " --quiet " + lay + " -o " + (dir / "full").string() +
                            " --restart " + checkpoint);
   EXPECT_EQ(clash.status, 1) << clash.output;
   EXPECT_NE(clash.output.find("--overwrite"), std::string::npos) << clash.output;
-  EXPECT_EQ(fileBytes(dir / "full/04_lay/nodes.csv"), before);
+  EXPECT_EQ(pipelay::fileText(dir / "full/04_lay/nodes.csv"), before);
 
   const Result resumed = run(kBinary + " --quiet " + lay + " -o " + (dir / "resumed").string() +
                              " --restart " + checkpoint);
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   // Same last frame, digit for digit (nodes.csv prints shortest round-trip doubles).
-  EXPECT_EQ(fileBytes(dir / "resumed/04_lay/nodes.csv"), before);
+  EXPECT_EQ(pipelay::fileText(dir / "resumed/04_lay/nodes.csv"), before);
 
   const Result orphan = run(kBinary + " " + lay + " --from-stage lay");
   EXPECT_EQ(orphan.status, 1);

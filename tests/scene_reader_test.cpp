@@ -3,7 +3,6 @@
 #include "io/scene_reader.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 
@@ -14,6 +13,7 @@
 #include "catalogue.h"
 #include "io/scene_reader_detail.h"
 #include "solver/nox_solver.h"
+#include "test_files.h"
 
 namespace pipelay {
 namespace {
@@ -48,12 +48,6 @@ stages:
       - node: pipe.end
         force: [0, 0, -1000]
 )";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  if (at == std::string::npos) throw std::logic_error("test scene lacks '" + from + "'");
-  return text.replace(at, from.size(), to);
-}
 
 // "test.yaml:LINE:COL" of the first occurrence of `needle` in `text`, plus `offset` columns.
 std::string at(const std::string& text, const std::string& needle, int offset = 0) {
@@ -823,16 +817,12 @@ TEST(SceneReader, ReferenceDocumentsEveryKeyAndModule) {
 }  // namespace
 }  // namespace pipelay
 
-#include <filesystem>
-#include <fstream>
-
 namespace pipelay {
 namespace {
 
 TEST(SceneReader, FileKeysAreTakenRelativeToTheSceneAndMustExist) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("pipelay_scene_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const TempDir temp("pipelay_scene");
+  const std::filesystem::path& dir = temp.path();
   std::ofstream(dir / "raos.csv") << "# not parsed by the reader\n";
   const std::string scene = (dir / "lay.yaml").string();
   const std::string text = replaced(
@@ -857,7 +847,6 @@ TEST(SceneReader, FileKeysAreTakenRelativeToTheSceneAndMustExist) {
               std::string::npos)
         << p;
   }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
