@@ -190,8 +190,11 @@ TEST(Restart, CheckpointOfAnotherSceneOrModelIsRefusedWithWhatDiffers) {
   const Checkpoint end = readCheckpoint(dir / "full/checkpoints/03_to_vessel_end.h5");
   const std::string edited = replaced(text, "output_every: 10", "output_every: 5");
 
-  // Recovering needs the very scene.
+  // Recovering needs the very scene, and the very sea (as another libm might regenerate it).
   EXPECT_NE(refusal(edited, mid, "", dir / "a").find("written for another scene"), std::string::npos);
+  Checkpoint otherSea = mid;
+  otherSea.arrays.at("sea/components")[5] *= 1 + 1e-15;
+  EXPECT_NE(refusal(text, otherSea, "", dir / "g").find("the scene's sea differs"), std::string::npos);
   // A stage of an edited scene starts from a stage's end, not from inside one...
   EXPECT_NE(refusal(edited, mid, "lay", dir / "b").find("inside stage 'lay'"), std::string::npos);
   EXPECT_NE(refusal(edited, end, "relay", dir / "c").find("no stage named 'relay'"), std::string::npos);

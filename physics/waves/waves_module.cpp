@@ -1,6 +1,5 @@
 #include "waves/waves_module.h"
 
-#include <cstring>
 #include <stdexcept>
 
 namespace pipelay {
@@ -48,31 +47,6 @@ Waves::Waves(const ModuleParameters& p, const Environment& environment) {
   field_ = WaveField::irregular(water, spectrum, d, direction);
   field_.setRamp(p.number("ramp"));
   field_.setLinearisedPerStep(p.string("kinematics") == "per_step");
-}
-
-void Waves::saveState(ModuleState& state) const {
-  state["components"] = packComponents(field_.components());
-  state["ramp"] = {field_.ramp()};
-}
-
-void Waves::restoreState(const ModuleState& state) {
-  const std::vector<double> mine = packComponents(field_.components());
-  auto components = state.find("components");
-  auto ramp = state.find("ramp");
-  if (components == state.end() || ramp == state.end() || ramp->second.size() != 1)
-    throw std::runtime_error("waves: the checkpoint holds no sea");
-  if (components->second.size() != mine.size())
-    throw std::runtime_error("waves: the checkpoint's sea has " +
-                             std::to_string(components->second.size() / kWaveComponentFields) +
-                             " components, the scene's " +
-                             std::to_string(mine.size() / kWaveComponentFields));
-  for (size_t i = 0; i < mine.size(); ++i)
-    if (std::memcmp(&mine[i], &components->second[i], sizeof(double)) != 0)
-      throw std::runtime_error("waves: the scene's sea differs from the checkpoint's (component " +
-                               std::to_string(i / kWaveComponentFields) + ")");
-  const double myRamp = field_.ramp();
-  if (std::memcmp(&ramp->second[0], &myRamp, sizeof(double)) != 0)
-    throw std::runtime_error("waves: the scene's ramp differs from the checkpoint's");
 }
 
 }  // namespace pipelay

@@ -18,11 +18,6 @@ class Waves : public PhysicsModule {
   std::string name() const override { return "waves"; }
   void addContributions(const EvaluationContext&, ContributionSink&) const override {}
   const WaveField& field() const { return field_; }
-  // The sea's components ([a, w, k, mu, eps] each, packComponents) and ramp. Restoring checks that
-  // the scene makes the same sea, bit for bit: the vessel's response was built from it, and a
-  // restarted run must see the sea the checkpointed one saw (a different libm would show here).
-  void saveState(ModuleState& state) const override;
-  void restoreState(const ModuleState& state) override;
 
  private:
   WaveField field_;

@@ -6,6 +6,8 @@
 //                                                      where a dynamic stage is (inside one only)
 //   loads/{node,follower,value}                        nodal loads acting since the last stage
 //   module/<name>/<key>                                each module's history (PhysicsModule)
+//   sea/{components,ramp}                              the sea ([a w k mu eps] each): a recovery
+//                                                      checks the scene makes it bit for bit
 //   summary/values, strings summary/{labels,units}     the finished stages' summary lines
 //   envelope/{min,max}, strings envelope/{labels,units} extremes over every step so far
 //   model/{rest_length,active}                         what winches and releases changed
@@ -13,12 +15,14 @@
 //   strings model, modules                             what the scene must match
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "solver/parallel.h"
 #include "stages/stage_runner.h"
+#include "waves/wave_field.h"
 
 namespace pipelay {
 
@@ -182,6 +186,10 @@ Checkpoint StageRunner::makeCheckpoint(int stage, const DynamicProgress* progres
   cp.arrays["summary/values"] = values;
   cp.strings["summary/labels"] = joined(labels);
   cp.strings["summary/units"] = joined(units);
+  if (sea_) {
+    cp.arrays["sea/components"] = packComponents(sea_->components());
+    cp.arrays["sea/ramp"] = {sea_->ramp()};
+  }
   cp.strings["model"] = describeModel(model_);
   cp.strings["modules"] = joined(names);
   cp.integers["ranks"] = mpiSize();  // for the record: any number of ranks may restart it
@@ -206,6 +214,24 @@ void StageRunner::writeCheckpointFile(const std::string& directory, const std::s
     throw StageFailure(problem.empty() ? "the root rank could not write a checkpoint" : problem);
 }
 
+void StageRunner::checkSameSea(const Checkpoint& cp) const {
+  const std::vector<double> mine = sea_ ? packComponents(sea_->components()) : std::vector<double>();
+  const auto components = cp.arrays.find("sea/components");
+  const std::vector<double> saved = components == cp.arrays.end() ? std::vector<double>() : components->second;
+  if (saved.size() != mine.size())
+    throw CheckpointError("checkpoint: its sea has " + std::to_string(saved.size() / kWaveComponentFields) +
+                          " wave components, the scene's " + std::to_string(mine.size() / kWaveComponentFields));
+  for (size_t i = 0; i < mine.size(); ++i)
+    if (std::memcmp(&mine[i], &saved[i], sizeof(double)) != 0)
+      throw CheckpointError("checkpoint: the scene's sea differs from the checkpoint's (component " +
+                            std::to_string(i / kWaveComponentFields) + ")");
+  if (sea_) {
+    const double ramp = sea_->ramp();
+    if (std::memcmp(&ramp, &array(cp, "sea/ramp", 1)[0], sizeof(double)) != 0)
+      throw CheckpointError("checkpoint: the scene's sea ramp differs from the checkpoint's");
+  }
+}
+
 int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
   const std::string model = describeModel(model_);
   if (text(cp, "model") != model)
@@ -218,6 +244,7 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
                             ", this scene's " + scene_.hash +
                             "); to go on with an edited scene, start one of its stages from a "
                             "stage's end with --from-stage NAME");
+    checkSameSea(cp);
     next = cp.stageFinished ? cp.stageIndex + 1 : cp.stageIndex;
     if (next >= static_cast<int>(scene_.stages.size()))
       throw CheckpointError("checkpoint: written at the end of the scene's last stage ('" +
@@ -258,9 +285,6 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
     for (const auto& [name, values] : cp.arrays)
       if (name.compare(0, prefix.size(), prefix) == 0) state[name.substr(prefix.size())] = values;
     if (std::find(saved.begin(), saved.end(), module->name()) == saved.end()) continue;
-    // The sea's stored components only check a recovery; a stage of an edited scene may bring
-    // another sea.
-    if (!fromStage.empty() && module->name() == "waves") continue;
     try {
       module->restoreState(state);
     } catch (const std::runtime_error& e) {

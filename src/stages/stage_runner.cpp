@@ -64,6 +64,7 @@ StageRunner::StageRunner(const Scene& scene, const Model& model, Timers& timers)
       configuration_(Configuration::reference(model_)) {
   for (const auto& module : modules_)
     if (auto* vessel = dynamic_cast<Vessel*>(module.get())) vessel_ = vessel;
+  sea_ = environment_.waves;
   ScopedTimer timer(timers_, "solver setup");
   solver_ = std::make_unique<NewtonSolver>(problem_, scene.solver);
 }
@@ -260,14 +261,11 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
     if (std::abs(lambda - goal) <= 1e-12) ++next;
 
     reactions_ = problem_.reactions(configuration_);
-    std::vector<SummaryLine> figures;
-    problem_.addSummary(configuration_, reactions_, figures);
-    addWinchFigures(stage, reactions_, figures);
-    updateEnvelope(figures);
+    const ElementResults results = problem_.elementResults(configuration_);
+    acceptedFigures(stage, reactions_, results);
     if (writer) {
       ScopedTimer timer(timers_, "output");
-      writer->writeFrame(lambda, model_, configuration_, problem_.elementResults(configuration_),
-                         reactions_);
+      writer->writeFrame(lambda, model_, configuration_, results, reactions_);
     }
   }
   finishStage(stage, target, 1.0, steps, iterations, writer.get());
@@ -320,14 +318,20 @@ void StageRunner::finishStage(const StageSpec& stage, const std::map<LoadKey, Ve
   stageLines_.push_back({"stage " + stage.name + " newton iterations", double(iterations), ""});
 }
 
-void StageRunner::recordHistory(const StageSpec& stage, const std::vector<double>& force,
-                                StageWriter* writer) {
-  // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
+std::vector<SummaryLine> StageRunner::acceptedFigures(const StageSpec& stage,
+                                                      const std::vector<Vector6d>& reactions,
+                                                      const ElementResults& results) {
   std::vector<SummaryLine> figures;
-  const std::vector<Vector6d> reactions = problem_.reactions(configuration_, &force);
   problem_.addSummary(configuration_, reactions, figures);
   addWinchFigures(stage, reactions, figures);
-  updateEnvelope(figures);
+  updateEnvelope(figures, results);
+  return figures;
+}
+
+void StageRunner::recordHistory(const StageSpec& stage, const std::vector<Vector6d>& reactions,
+                                const ElementResults& results, StageWriter* writer) {
+  // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
+  const std::vector<SummaryLine> figures = acceptedFigures(stage, reactions, results);
   std::vector<std::string> names;
   std::vector<double> values;
   for (const SummaryLine& f : figures) {
@@ -469,14 +473,15 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     cutBacks = 0;
     stopped = stage.stopWhen && stopConditionMet(stage);
     const bool last = stopped || t >= stage.duration * (1 - 1e-12);
-    // On every rank: the figures need the reactions.
-    recordHistory(stage, step.previousForce, writer.get());
+    // On every rank: the figures need the reactions (collective).
+    const std::vector<Vector6d> reactions = problem_.reactions(configuration_, &step.previousForce);
+    const ElementResults results = problem_.elementResults(configuration_);
+    recordHistory(stage, reactions, results, writer.get());
     if (steps % stage.outputEvery == 0 || last) {
-      reactions_ = problem_.reactions(configuration_, &step.previousForce);
+      reactions_ = reactions;
       if (writer) {
         ScopedTimer timer(timers_, "output");
-        writer->writeFrame(configuration_.time, model_, configuration_,
-                           problem_.elementResults(configuration_), reactions_);
+        writer->writeFrame(configuration_.time, model_, configuration_, results, reactions_);
       }
     }
     if (root && !options.quiet && (steps % stage.outputEvery == 0 || last))
@@ -589,7 +594,8 @@ bool StageRunner::stopConditionMet(const StageSpec& stage) const {
   return false;
 }
 
-void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures) {
+void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures,
+                                 const ElementResults& results) {
   auto add = [&](const std::string& label, double value, const std::string& unit) {
     auto [it, fresh] = envelope_.try_emplace(label, Extremes{value, value, unit});
     if (!fresh) {
@@ -597,7 +603,6 @@ void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures) {
       it->second.max = std::max(it->second.max, value);
     }
   };
-  const ElementResults results = problem_.elementResults(configuration_);
   for (size_t c = 0; c < results.names.size(); ++c)
     for (int e = 0; e < model_.elementCount(); ++e)
       if (model_.elements[e].active) add(results.names[c], results.values[c][e], results.units[c]);
@@ -613,11 +618,10 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
   if (options.restart) first = static_cast<size_t>(restore(*options.restart, options.fromStage));
   // The sea moves only in dynamic stages: static stages (setting the pipe up) are in still water,
   // the vessel's hang-off point at the stage's time aside.
-  const WaveField* sea = environment_.waves;
   for (size_t i = first; i < scene_.stages.size(); ++i) {
     const StageSpec& stage = scene_.stages[i];
     const bool dynamic = stage.type == "dynamic";
-    environment_.waves = dynamic ? sea : nullptr;
+    environment_.waves = dynamic ? sea_ : nullptr;
     problem_.setInactiveModules(stage.inactiveModules);
     stageCheckpoints_.clear();
     if (dynamic) runDynamic(stage, static_cast<int>(i), options);
@@ -628,7 +632,7 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
       writeCheckpointFile(checkpointDirectory_, name, static_cast<int>(i), nullptr);
     }
   }
-  environment_.waves = sea;
+  environment_.waves = sea_;
   problem_.setInactiveModules({});
   std::vector<SummaryLine> lines = summary();
   if (mpiRank() == 0 && !options.outputDirectory.empty()) writeSummary(options.outputDirectory, lines);

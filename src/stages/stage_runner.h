@@ -85,15 +85,22 @@ class StageRunner {
   // (which may differ: later stages edited, modules added) starts from the checkpoint's state,
   // which must be the end of a stage; the model (lines, elements) must be the same.
   int restore(const Checkpoint& checkpoint, const std::string& fromStage);
+  // A recovery must see the sea the checkpointed run saw (the vessel's response is built from it;
+  // another libm would show here); a stage of an edited scene may bring another sea.
+  void checkSameSea(const Checkpoint& checkpoint) const;
   // Writes a checkpoint (root writes, every rank takes part) to `directory`/`name`.
   void writeCheckpointFile(const std::string& directory, const std::string& name, int stage,
                            const DynamicProgress* progress) const;
   StageSetup beginStage(const StageSpec& stage, int index, const RunOptions& options);
   void runStatic(const StageSpec& stage, int index, const RunOptions& options);
   void runDynamic(const StageSpec& stage, int index, const RunOptions& options);
-  // One row of a dynamic stage's history.csv at the current state, whose F (owned rows) is
-  // `force`. Collective (reactions).
-  void recordHistory(const StageSpec& stage, const std::vector<double>& force, StageWriter* writer);
+  // The modules' and the winch's figures at an accepted state, which also join the envelope.
+  std::vector<SummaryLine> acceptedFigures(const StageSpec& stage,
+                                           const std::vector<Vector6d>& reactions,
+                                           const ElementResults& results);
+  // One row of a dynamic stage's history.csv at the current state.
+  void recordHistory(const StageSpec& stage, const std::vector<Vector6d>& reactions,
+                     const ElementResults& results, StageWriter* writer);
   // The nodal loads a stage ramps to (summed per node and kind).
   std::map<LoadKey, Vector6d> stageLoads(const StageSpec& stage) const;
   // Accepts a converged increment unless a module rejects the state it leads to; returns that
@@ -119,7 +126,7 @@ class StageRunner {
   bool stopConditionMet(const StageSpec& stage) const;
   // The envelope over every accepted step of every stage: extremes of the element results and of
   // the modules' figures (top tension, touchdown, ...).
-  void updateEnvelope(const std::vector<SummaryLine>& figures);
+  void updateEnvelope(const std::vector<SummaryLine>& figures, const ElementResults& results);
   std::vector<Goal> goals(const StageSpec& stage) const;
   // The stage's prescribed DOF at load factor lambda (time: for a vessel-following node).
   std::vector<NodalConstraint> constraintsAt(const std::vector<Goal>& goals, double lambda,
@@ -132,7 +139,8 @@ class StageRunner {
   const Scene& scene_;
   // The runner's own copy: a winch changes rest lengths, a release deactivates elements.
   Model model_;
-  Environment environment_;  // the scene's, with the sea state of a `waves` module
+  Environment environment_;  // the scene's; its sea (waves) only in dynamic stages
+  const WaveField* sea_ = nullptr;  // the `waves` module's sea, when the scene has one
   std::vector<std::unique_ptr<PhysicsModule>> modules_;
   class Vessel* vessel_ = nullptr;  // the `vessel` module, when the scene has one
   Timers& timers_;
