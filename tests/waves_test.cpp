@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 #include "vessel/vessel_motion.h"
 #include "waves/wave_field.h"
@@ -50,6 +51,33 @@ TEST(Waves, SplitMix64MatchesItsReferenceOutputs) {
     EXPECT_EQ(u, static_cast<double>(b.next() >> 11) / 9007199254740992.0);
     EXPECT_GE(u, 0.0);
     EXPECT_LT(u, 1.0);
+  }
+}
+
+// The wave field's own sine and cosine against glibc's (correctly rounded here): within 4e-16 of
+// them over every quadrant, near the multiples of pi/2 where the reduction cancels most, and up to
+// the fast path's limit; beyond it glibc's values themselves.
+TEST(Waves, FastSineCosineMatchesTheLibraryTo4e16) {
+  std::vector<double> theta;
+  SplitMix64 random(7);
+  for (int i = 0; i < 20000; ++i) theta.push_back((2 * random.uniform() - 1) * 1e4);
+  for (int i = 0; i < 2000; ++i) theta.push_back((2 * random.uniform() - 1) * kFastPhaseLimit);
+  for (int k = -1000; k <= 1000; ++k)
+    for (double off : {0.0, 1e-12, -1e-9, 3e-7}) theta.push_back(k * kPi / 2 + off);
+  std::vector<double> c(theta.size()), s(theta.size());
+  sineCosine(theta.data(), static_cast<int>(theta.size()), c.data(), s.data());
+  double worst = 0;
+  for (size_t i = 0; i < theta.size(); ++i) {
+    worst = std::max(worst, std::abs(c[i] - std::cos(theta[i])));
+    worst = std::max(worst, std::abs(s[i] - std::sin(theta[i])));
+  }
+  EXPECT_LT(worst, 4e-16);
+  const double big[2] = {2 * kFastPhaseLimit, -1e9};
+  double cb[2], sb[2];
+  sineCosine(big, 2, cb, sb);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(cb[i], std::cos(big[i]));
+    EXPECT_EQ(sb[i], std::sin(big[i]));
   }
 }
 

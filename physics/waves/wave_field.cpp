@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 
 namespace pipelay {
@@ -207,15 +208,16 @@ RampFactor seaRamp(double duration, double t) {
 }
 
 void WaveField::phases(double x, double y, double t, Phases& out) const {
-  out.cos.resize(components_.size());
-  out.sin.resize(components_.size());
-  for (size_t i = 0; i < components_.size(); ++i) {
+  const int n = static_cast<int>(components_.size());
+  out.theta.resize(n);
+  out.cos.resize(n);
+  out.sin.resize(n);
+  for (int i = 0; i < n; ++i) {
     const WaveComponent& c = components_[i];
-    const double theta =
+    out.theta[i] =
         c.frequency * t - c.waveNumber * (x * heading_[i].x() + y * heading_[i].y()) + c.phase;
-    out.cos[i] = std::cos(theta);
-    out.sin[i] = std::sin(theta);
   }
+  sineCosine(out.theta.data(), n, out.cos.data(), out.sin.data());
 }
 
 SurfacePoint WaveField::surfaceFrom(const Phases& p, double t) const {
@@ -281,27 +283,57 @@ WaveKinematics WaveField::kinematicsFrom(double height, const Phases& phase, dou
     clamped = true;
   }
   const double zSlope = clamped ? 0.0 : 1.0;  // the profiles do not change with z where clamped
-  const Eigen::Vector3d zHat = Eigen::Vector3d::UnitZ();
+  // Sums over the components, as scalars (per component, d = (cos mu, sin mu, 0) the heading):
+  //   velocity     u_h = sum aw C cos(theta) d,         u_z = -sum aw S sin(theta)
+  //   acceleration a_h = -sum aw^2 C sin(theta) d,     a_z = -sum aw^2 S cos(theta)
+  // and the gradients, from d(theta)/dx_j = -k d_j horizontally, dC/dz = k S, dS/dz = k C:
+  //   G = sum P d d^T + Q (z d^T + zSlope d z^T) - zSlope (sum P) z z^T,
+  // P = aw k C sin(theta), Q = aw k S cos(theta) for the velocity (aw^2 k C cos(theta) and
+  // -aw^2 k S sin(theta) for the acceleration).
+  double ux = 0, uy = 0, uz = 0, ax = 0, ay = 0, az = 0;
+  double pu[3] = {0, 0, 0}, qu[2] = {0, 0}, pa[3] = {0, 0, 0}, qa[2] = {0, 0};  // xx xy yy, x y
+  double puSum = 0, paSum = 0;
   for (size_t i = 0; i < components_.size(); ++i) {
     const WaveComponent& c = components_[i];
     const double ct = phase.cos[i], st = phase.sin[i];
     const DepthProfile p = depthProfile(c.waveNumber, z, water_);
     const double aw = c.amplitude * c.frequency, aw2 = aw * c.frequency, k = c.waveNumber;
-    const Eigen::Vector3d d(heading_[i].x(), heading_[i].y(), 0);
-    out.velocity += aw * p.c * ct * d;
-    out.velocity.z() -= aw * p.s * st;
-    out.acceleration -= aw2 * p.c * st * d;
-    out.acceleration.z() -= aw2 * p.s * ct;
+    const double dx = heading_[i].x(), dy = heading_[i].y();
+    const double uh = aw * p.c * ct, ah = -aw2 * p.c * st;
+    ux += uh * dx;
+    uy += uh * dy;
+    uz -= aw * p.s * st;
+    ax += ah * dx;
+    ay += ah * dy;
+    az -= aw2 * p.s * ct;
     if (!gradients) continue;
-    // d(theta)/dx_j = -k d_j horizontally; dC/dz = k S and dS/dz = k C.
-    Eigen::Matrix3d gu = aw * k * p.c * st * d * d.transpose();
-    gu += aw * k * p.s * ct * (zHat * d.transpose() + zSlope * d * zHat.transpose());
-    gu(2, 2) -= zSlope * aw * k * p.c * st;
-    Eigen::Matrix3d ga = aw2 * k * p.c * ct * d * d.transpose();
-    ga -= aw2 * k * p.s * st * (zHat * d.transpose() + zSlope * d * zHat.transpose());
-    ga(2, 2) -= zSlope * aw2 * k * p.c * ct;
-    out.velocityGradient += gu;
-    out.accelerationGradient += ga;
+    const double Pu = aw * k * p.c * st, Qu = aw * k * p.s * ct;
+    const double Pa = aw2 * k * p.c * ct, Qa = -aw2 * k * p.s * st;
+    pu[0] += Pu * dx * dx;
+    pu[1] += Pu * dx * dy;
+    pu[2] += Pu * dy * dy;
+    puSum += Pu;
+    qu[0] += Qu * dx;
+    qu[1] += Qu * dy;
+    pa[0] += Pa * dx * dx;
+    pa[1] += Pa * dx * dy;
+    pa[2] += Pa * dy * dy;
+    paSum += Pa;
+    qa[0] += Qa * dx;
+    qa[1] += Qa * dy;
+  }
+  out.velocity = {ux, uy, uz};
+  out.acceleration = {ax, ay, az};
+  if (gradients) {
+    const auto gradient = [zSlope](const double* P, double pSum, const double* Q) {
+      Eigen::Matrix3d G;
+      G << P[0], P[1], zSlope * Q[0],
+           P[1], P[2], zSlope * Q[1],
+           Q[0], Q[1], -zSlope * pSum;
+      return G;
+    };
+    out.velocityGradient = gradient(pu, puSum, qu);
+    out.accelerationGradient = gradient(pa, paSum, qa);
   }
   const RampFactor r = seaRamp(ramp_, t);
   if (r.value != 1) {  // d/dt (r v) = r a + r' v

@@ -203,7 +203,7 @@ class WaveField {
  private:
   // cos and sin of each component's phase theta_i at a horizontal position and time.
   struct Phases {
-    std::vector<double> cos, sin;
+    std::vector<double> theta, cos, sin;
   };
   void phases(double x, double y, double t, Phases& out) const;
   SurfacePoint surfaceFrom(const Phases& phases, double t) const;

@@ -14,6 +14,10 @@
 //    problem.evaluate per Newton iteration. Safe because with a full step nothing applies W between
 //    the residual evaluation at x_{k+1} and the Jacobian request at x_{k+1}. The backtracking
 //    fallback, whose trial points would overwrite W needlessly, evaluates f and W separately.
+//  - When the Newton step just computed already meets the relative-update tolerance, the iterate
+//    it leads to is probably the converged one, whose Jacobian nobody uses: that residual
+//    evaluation skips the Jacobian (TimedGroup::computeNewton). A solve that then does not converge
+//    pays one evaluation more, for the Jacobian.
 #include "solver/nox_solver.h"
 #include "solver/parallel.h"
 
@@ -134,7 +138,12 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
   void setFused(bool fused) {
     fused_ = fused;
     jacobianAtCachedX_ = false;
+    residualOnlyNext_ = false;
   }
+  // The next residual evaluation is probably the solve's last (the step about to be taken already
+  // meets the update tolerance): a fused evaluation then skips the Jacobian, which a converged
+  // solve never uses. Should it not converge, NOX's Jacobian request evaluates again.
+  void expectLastEvaluation() { residualOnlyNext_ = fused_; }
   void invalidateCache() { jacobianAtCachedX_ = false; }
   double evaluateSeconds() const { return evaluateSeconds_; }
   void resetTimers() { evaluateSeconds_ = 0; }
@@ -186,7 +195,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
       if (!ok) throw EvaluateFailed();
       return;
     }
-    if (fused_) {  // residual, and the Jacobian at the same point into W for the coming request
+    if (fused_ && !residualOnlyNext_) {  // residual, and the Jacobian here for the coming request
       jacobianAtCachedX_ = false;
       const bool ok = timedEvaluate(x, fView.data(), localValues(*W_));
       if (!ok) throw EvaluateFailed();
@@ -194,6 +203,8 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
       jacobianAtCachedX_ = true;
       return;
     }
+    jacobianAtCachedX_ = false;
+    residualOnlyNext_ = false;
     if (!timedEvaluate(x, fView.data(), nullptr)) throw EvaluateFailed();
   }
 
@@ -233,6 +244,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
   mutable std::vector<double> cachedX_;
   mutable bool jacobianAtCachedX_ = false;
   bool fused_ = false;
+  mutable bool residualOnlyNext_ = false;
   size_t nValues_ = 0;
   mutable double evaluateSeconds_ = 0;
   mutable double forceScale_ = 1.0;
@@ -243,28 +255,44 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
 };
 
 // ---------------------------------------------------------------------------------------------
-// NOX group that times the linear solves (setup = numeric factorisation/preconditioner + solve).
+// NOX group that times the linear solves (setup = numeric factorisation/preconditioner + solve),
+// and tells the model when the Newton step it computed will meet the relative-update tolerance:
+// the paper's epsilon of the coming iterate, |dx| / |d0 + x + dx|, is known before the step.
 class TimedGroup : public NOX::Thyra::Group {
  public:
-  TimedGroup(const NOX::Thyra::Vector& x0, const RCP<const Thyra::ModelEvaluator<double>>& model,
-             const RCP<Thyra::LinearOpBase<double>>& W,
+  TimedGroup(const NOX::Thyra::Vector& x0, const RCP<ProblemModel>& model,
              const RCP<const Thyra::LinearOpWithSolveFactoryBase<double>>& lowsFactory,
-             double* seconds)
-      : NOX::Thyra::Group(x0, model, W, lowsFactory, RCP<Thyra::PreconditionerBase<double>>(),
+             double* seconds, double updateTolerance, RCP<const NOX::Abstract::Vector> start)
+      : NOX::Thyra::Group(x0, model, model->wOp(), lowsFactory,
+                          RCP<Thyra::PreconditionerBase<double>>(),
                           RCP<Thyra::PreconditionerFactoryBase<double>>(),
                           RCP<const Thyra::VectorBase<double>>(),
                           RCP<const Thyra::VectorBase<double>>(), RCP<Thyra::VectorBase<double>>(),
                           false, false, false),
-        seconds_(seconds) {}
+        problemModel_(model), seconds_(seconds), updateTolerance_(updateTolerance),
+        start_(std::move(start)) {}
   NOX::Abstract::Group::ReturnType computeNewton(Teuchos::ParameterList& p) override {
     const auto start = Clock::now();
     auto status = NOX::Thyra::Group::computeNewton(p);
     *seconds_ += secondsSince(start);
+    if (status == NOX::Abstract::Group::Ok) {
+      const NOX::Abstract::Vector& dx = getNewton();
+      if (total_.is_null()) total_ = dx.clone(NOX::ShapeCopy);
+      total_->update(1.0, getX(), 1.0, dx, 0.0);
+      total_->update(1.0, *start_, 1.0);
+      const double step = dx.norm(), total = total_->norm();
+      const double epsilon = total > 1e-30 ? step / total : step;
+      if (epsilon <= updateTolerance_) problemModel_->expectLastEvaluation();
+    }
     return status;
   }
 
  private:
+  RCP<ProblemModel> problemModel_;
   double* seconds_;
+  double updateTolerance_;
+  RCP<const NOX::Abstract::Vector> start_;
+  RCP<NOX::Abstract::Vector> total_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -500,12 +528,12 @@ struct NewtonSolver::Impl {
     xInit = Thyra::createMember(model->space());
     Thyra::V_S(xInit.ptr(), 0.0);
     xInitNox = rcp(new NOX::Thyra::Vector(xInit));
-    group = rcp(new TimedGroup(*xInitNox, model, model->wOp(), lowsFactory, &linearSeconds));
-
     startDisplacement = Thyra::createMember(model->space());
     Thyra::V_S(startDisplacement.ptr(), 0.0);
-    updateTest = rcp(new RelativeUpdateTest(settings.relativeUpdateTolerance,
-                                            rcp(new NOX::Thyra::Vector(startDisplacement))));
+    const RCP<const NOX::Abstract::Vector> start = rcp(new NOX::Thyra::Vector(startDisplacement));
+    group = rcp(new TimedGroup(*xInitNox, model, lowsFactory, &linearSeconds,
+                               settings.relativeUpdateTolerance, start));
+    updateTest = rcp(new RelativeUpdateTest(settings.relativeUpdateTolerance, start));
     normFTest = rcp(new ScaledResidualTest(settings.residualTolerance, *model));
     auto converged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND));
     converged->addStatusTest(updateTest);

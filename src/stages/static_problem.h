@@ -96,8 +96,12 @@ class StaticProblem : public NonlinearProblem {
   // (the solver's final iterate, owned rows; the solver's last evaluation is its convergence
   // check there), otherwise force(end). Saves one evaluation per step.
   std::vector<double> endForce(const std::vector<double>& solution, const Configuration& end);
-  // The initial iterate of the step (owned rows): prescribed increments in place; elsewhere the
-  // predictor (6 per global node) when given, zero otherwise.
+  // The initial iterate of the step (owned rows): the predictor (6 per global node) with the
+  // prescribed increments in place. Without a predictor, zero everywhere, prescribed DOF included:
+  // Newton's first iteration from the start then solves the tangent problem, whose solution
+  // spreads a prescribed motion over the structure (a linear predictor). Putting only the
+  // prescribed values in place would strain the elements next to them by the whole increment (a
+  // 0.1 m end motion on 2 cm elements is a strain of 5), from where Newton need not converge.
   std::vector<double> initialIncrement(const std::vector<double>* predictor) const;
   // Why a converged state is not acceptable, from every module (empty when it is). Collective.
   std::string checkConverged(const Configuration& configuration) const;
