@@ -5,6 +5,7 @@
 namespace pipelay {
 
 class WaveField;
+class StepSurface;
 
 struct Environment {
   double gravity = 9.81;         // m/s^2
@@ -14,6 +15,9 @@ struct Environment {
   // The sea state when the scene names a `waves` module (null: still water). Modules that see the
   // water's motion (hydrodynamics) read it; the instantaneous surface follows it.
   const WaveField* waves = nullptr;
+  // The surface over every element during the current time step, prepared once per step by the
+  // waves module for every module that needs it (step_surface.h); null without a waves module.
+  const StepSurface* stepSurface = nullptr;
 };
 
 }  // namespace pipelay

@@ -60,12 +60,16 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
       const CorotationalResponse r = evaluate(c, e, sink.wantsTangent());
       sink.addPair(a, b, r.force, sink.wantsTangent() ? &r.tangent : nullptr);
     }
-    // The axial force resolves the chord x2 - x1 only to 1e-16 of the coordinates: a stiff element
-    // far from the origin cannot balance forces below EA/L0 times that (10 ulps for safety).
+    // The element resolves its nodes' positions only to 1e-16 of the coordinates: a stiff element
+    // far from the origin cannot balance forces below its stiffness times that (10 ulps for
+    // safety). The stiffer of axial EA/L0 and transverse 12 EI/L0^3, which is the larger for
+    // elements shorter than sqrt(12 I/A) (0.37 m for the paper's pipe).
     const PipeSection& section = c.model.sections[element.section];
     const double reach = c.configuration.position[element.node[0]].norm() +
                          c.configuration.position[element.node[1]].norm() + element.restLength;
-    const double roundOff = 10 * kEpsilon * section.EA / element.restLength * reach;
+    const double L0 = element.restLength;
+    const double stiffness = std::max(section.EA / L0, 12 * section.EI / (L0 * L0 * L0));
+    const double roundOff = 10 * kEpsilon * stiffness * reach;
     sink.addRoundOff(element.node[0], roundOff);
     sink.addRoundOff(element.node[1], roundOff);
   }

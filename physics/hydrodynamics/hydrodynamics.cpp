@@ -56,7 +56,6 @@ WaterKinematics Hydrodynamics::waterAt(const EvaluationContext& c, const Eigen::
 
 void Hydrodynamics::beginStep(const EvaluationContext& c) {
   stepTime_ = -1;
-  surface_.prepare(c);
   if (!c.environment.waves || !c.environment.waves->linearisedPerStep()) return;
   const WaveField& sea = *c.environment.waves;
   const int nodes = c.model.nodeCount();
@@ -128,7 +127,7 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
     k.dragTangential = dragTangential_;
     // The water surface over the element's middle: the wave's, or still water.
     const Eigen::Vector3d middle = 0.5 * (x1 + x2);
-    const double surface = surface_.over(c, e, middle);
+    const double surface = surfaceOverElement(c, e, middle);
     Matrix12d dFdx, dFdv;
     const Vector12d F = elementMorison(
         x1, x2, c.configuration.velocity[a].head<3>(), c.configuration.velocity[b].head<3>(),

@@ -33,12 +33,12 @@ class Hydrodynamics : public PhysicsModule {
   CurrentProfile current_;
 
   // The sea of the current step (see beginStep): per node the water's motion at the start point
-  // (wave part only) and the surface over it; the surface over the elements.
+  // (wave part only) and the surface over it. The surface over the elements is the waves module's
+  // (Environment::stepSurface).
   double stepTime_ = -1;
   std::vector<Eigen::Vector3d> nodeStart_;
   std::vector<WaterKinematics> nodeWater_;
   std::vector<SurfacePoint> nodeSurface_;
-  StepSurface surface_;
 };
 
 }  // namespace pipelay

@@ -33,14 +33,18 @@ std::string describe(const SolveReport& r) {
 }
 
 // Only the modules the scene names exist: an absent effect costs nothing. The sea state of a
-// `waves` module joins the environment the later modules (vessel, ...) and every evaluation see.
+// `waves` module joins the environment the later modules (vessel, ...) and every evaluation see;
+// it comes first, so that it begins every step (preparing the step's surface) before the others.
 std::vector<std::unique_ptr<PhysicsModule>> createModules(const Scene& scene, const Model& model,
                                                           Environment& environment) {
   std::vector<std::unique_ptr<PhysicsModule>> modules;
   for (const auto& [name, parameters] : scene.modules) {
     modules.push_back(findModule(name)->create(parameters, model, environment));
-    if (const auto* waves = dynamic_cast<const Waves*>(modules.back().get()))
+    if (const auto* waves = dynamic_cast<const Waves*>(modules.back().get())) {
       environment.waves = &waves->field();
+      environment.stepSurface = &waves->stepSurface();
+      std::rotate(modules.begin(), modules.end() - 1, modules.end());
+    }
   }
   return modules;
 }

@@ -11,6 +11,11 @@ stepping alone (the static stages and the start-up cancel out). Reports, per mes
   - the cost per element per step (flat when the code scales linearly),
   - the split of the longer run's time over modules and solver (pipelay's own `time ...` lines).
 Nothing is asserted: this is a measurement, to be quoted with the machine it ran on.
+
+The finer meshes model the same pipe on the same seabed: the seabed's penalty is per node (as the
+paper's), so it is scaled by 20 / elements to keep the stiffness per metre of the 20-element scene.
+Unscaled, 10^4 elements would rest on a seabed 500 times stiffer, which is another problem (its
+static stages need many cut-backs), not the same one at a finer mesh.
 """
 import argparse
 import os
@@ -41,6 +46,8 @@ def run(pipelay, text, workdir, tag):
 
 def variant(text, elements, duration):
     text = re.sub(r"elements: 20\b", "elements: %d" % elements, text, count=1)
+    penalty = float(re.search(r"penalty: ([0-9.eE+-]+)", text).group(1))
+    text = re.sub(r"penalty: [0-9.eE+-]+", "penalty: %.6g" % (penalty * 20 / elements), text, count=1)
     text = re.sub(r"duration: 180\b", "duration: %g" % duration, text, count=1)
     # Node D (history) must exist on every mesh: keep the history to the first node set.
     return re.sub(r"history: \[.*\]", "history: [pipe.start]", text)
