@@ -1,0 +1,251 @@
+#!/usr/bin/env python3
+"""What accuracy costs in wall time in the paper's dynamic J-lay (inputs/paper/jlay_dynamic_8_5.yaml).
+
+    python3 tools/dynamic_error_study.py [--pipelay build/pipelay] [--studies time_step tolerance mesh effects]
+                                         [--duration 180] [--plot error_vs_time.png]
+
+Each study runs variants of the scene (text substitutions on its YAML), each as
+`pipelay SCENE --quiet -o DIR`, and compares the lay stage's history (04_lay/history.csv) with a
+reference run of the same study:
+  - time_step: 0.4, 0.2, 0.1 (the scene's), 0.05, 0.025 s; reference 0.0125 s. Compared at the
+    times the series share, every 0.4 s. (Not 0.025 s as the reference: at 0.05 and 0.025 s the
+    seabed's penalty contact, of period 2 pi sqrt(m/p) = 0.02 s, is neither resolved nor damped by
+    HHT-alpha, and the nodes on the seabed chatter: top tension -140..270 kN instead of 48..73 kN.)
+  - tolerance: the Newton tolerances (solver: relative_update_tolerance, residual_tolerance; the
+    scene's, else pipelay's defaults 1e-8 and 1e-6) 100 times looser, as they are, 100 times
+    tighter; reference the tightest.
+  - mesh: 10, 20 (the scene's), 40, 80 elements; reference 160. The seabed's penalty is per node,
+    so it is scaled by 20 / elements (the same seabed per metre, as in
+    tools/benchmarks/dynamic_lay_benchmark.py), and the history's nodes become the one node that
+    every mesh has at 100 m from the start (pipe.node<elements/2>, the paper's node C).
+  - effects: the scene as it is (the reference), then one effect changed at a time: the waves'
+    kinematics exact (at every Newton iterate, instead of once per step to first order), buoyancy
+    without the moments, buoyancy without the area-mismatch force, no added mass.
+Per variant it reports the largest difference from the reference over the record, in kN and as a
+share of the reference's range (max - min over the record), of the top tension and of the
+touchdown x; the largest distance between the displacements of the node at 100 m (node C); the
+run's wall time (the whole process: start-up, static stages, lay) and pipelay's own `time total`;
+the accepted steps of the lay, its Newton iterations per step and the solves that failed and were
+cut back. With --duration the lay stage is shortened (a quick run); the errors are then over that
+shorter record, which is still in the waves' 20 s ramp when shorter than 20 s.
+
+The touchdown x is the position of the contact node nearest the top (physics/seabed/seabed.cpp):
+it moves in jumps of one element, so on a coarse mesh its error is of the order of an element's
+length, whatever the time step. The end node follows the vessel (a prescribed motion, the same in
+every variant), so the moving node compared is node C. With --plot FILE.png the error of the top
+tension and of the touchdown x is drawn against wall time (log-log, one series per study; a
+reference, with no error, has no point). Nothing is asserted: this is a measurement, to be quoted
+with the machine it ran on (on a shared machine the wall times are noisy).
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import subprocess
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENE = os.path.join(ROOT, "inputs", "paper", "jlay_dynamic_8_5.yaml")
+STUDIES = ["time_step", "tolerance", "mesh", "effects"]
+DEFAULT_TOLERANCES = {"relative_update_tolerance": 1e-8, "residual_tolerance": 1e-6}  # pipelay --help
+TIME_STEPS = [0.4, 0.2, 0.1, 0.05, 0.025]
+REFERENCE_TIME_STEP = 0.0125
+MESHES = [10, 20, 40, 80]
+REFERENCE_MESH = 160
+
+
+def run(pipelay, text, workdir, tag):
+    """Runs a scene given as text; returns its lay history and figures, or the reason it failed."""
+    scene = os.path.join(workdir, tag + ".yaml")
+    with open(scene, "w") as f:
+        f.write(text)
+    out = os.path.join(workdir, tag)
+    start = time.perf_counter()
+    done = subprocess.run([pipelay, scene, "--quiet", "-o", out], capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
+        return {"failed": "exit %d: %s" % (done.returncode, last[:300]), "wall": wall}
+    total = re.search(r"^time total: ([0-9.eE+-]+) s", done.stdout, re.M)
+    with open(os.path.join(out, "04_lay", "history.csv")) as f:
+        history = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    steps = set()
+    iterations = 0
+    failed_solves = set()
+    with open(os.path.join(out, "04_lay", "convergence.csv")) as f:
+        for row in csv.DictReader(f):
+            if int(row["iteration"]) > 0:
+                iterations += 1
+            if row["converged"] == "1":
+                steps.add(row["step"])
+            else:
+                failed_solves.add((row["step"], row["load_factor"]))
+    return {"history": history, "wall": wall, "total": float(total.group(1)) if total else float("nan"),
+            "steps": len(steps), "iterations": iterations / max(len(steps), 1), "cut": len(failed_solves),
+            "node": "pipe.node%d" % (elements(text) // 2)}
+
+
+def elements(text):
+    return int(re.search(r"elements: (\d+)", text).group(1))
+
+
+def set_module_key(text, module, key, value):
+    """Sets key: value in the one-line map `  module: {...}` of the scene's modules."""
+    line = re.search(r"^  %s: \{(.*)\}$" % module, text, re.M)
+    items = [item.strip() for item in line.group(1).split(",") if item.strip()]
+    items = [item for item in items if not item.startswith(key + ":")] + ["%s: %s" % (key, value)]
+    return text[:line.start()] + "  %s: {%s}" % (module, ", ".join(items)) + text[line.end():]
+
+
+def set_tolerances(text, relative, residual):
+    """Sets the Newton tolerances in the scene's `solver:` block, adding the block when it has none."""
+    keys = {"relative_update_tolerance": relative, "residual_tolerance": residual}
+    if not re.search(r"^solver:", text, re.M):
+        block = "solver:\n" + "".join("  %s: %g\n" % kv for kv in keys.items())
+        return re.sub(r"^stages:", lambda m: block + m.group(0), text, count=1, flags=re.M)
+    for key, value in keys.items():
+        if re.search(r"^  %s:" % key, text, re.M):
+            text = re.sub(r"^  %s: .*$" % key, "  %s: %g" % (key, value), text, count=1, flags=re.M)
+        else:
+            text = re.sub(r"^solver:.*$", lambda m: m.group(0) + "\n  %s: %g" % (key, value), text,
+                          count=1, flags=re.M)
+    return text
+
+
+def tolerances(text):
+    found = dict(DEFAULT_TOLERANCES)
+    for key in found:
+        given = re.search(r"^  %s: ([0-9.eE+-]+)" % key, text, re.M)
+        if given:
+            found[key] = float(given.group(1))
+    return found["relative_update_tolerance"], found["residual_tolerance"]
+
+
+def mesh(text, n):
+    text = re.sub(r"elements: 20\b", "elements: %d" % n, text, count=1)
+    penalty = float(re.search(r"penalty: ([0-9.eE+-]+)", text).group(1))
+    text = re.sub(r"penalty: [0-9.eE+-]+", "penalty: %.6g" % (penalty * 20 / n), text, count=1)
+    return re.sub(r"history: \[.*\]", "history: [pipe.node%d]" % (n // 2), text)
+
+
+def study(name, base):
+    """The study's variants and its reference, as (label, scene text); grid: the compared times' spacing."""
+    dt = float(re.search(r"time_step: ([0-9.]+)", base).group(1))
+    if name == "time_step":
+        def with_step(h):
+            return re.sub(r"time_step: [0-9.]+", "time_step: %g" % h, base, count=1)
+        variants = [("dt %g s%s" % (h, " (scene)" if h == dt else ""), with_step(h)) for h in TIME_STEPS]
+        return variants, ("dt %g s" % REFERENCE_TIME_STEP, with_step(REFERENCE_TIME_STEP)), max(TIME_STEPS)
+    if name == "tolerance":
+        relative, residual = tolerances(base)
+        variants = [("rel %g, res %g%s" % (relative * f, residual * f, " (scene)" if f == 1 else ""),
+                     set_tolerances(base, relative * f, residual * f)) for f in (100, 1, 0.01)]
+        return variants[:-1], variants[-1], dt
+    if name == "mesh":
+        return ([("%d elements%s" % (n, " (scene)" if n == elements(base) else ""), mesh(base, n)) for n in MESHES],
+                ("%d elements" % REFERENCE_MESH, mesh(base, REFERENCE_MESH)), dt)
+    variants = [("waves kinematics: exact", set_module_key(base, "waves", "kinematics", "exact")),
+                ("buoyancy moments: false", set_module_key(base, "buoyancy", "moments", "false")),
+                ("buoyancy area_mismatch: false", set_module_key(base, "buoyancy", "area_mismatch", "false")),
+                ("added_mass_coefficient: 0", set_module_key(base, "hydrodynamics", "added_mass_coefficient", 0))]
+    return variants, ("the scene as it is", base), dt
+
+
+def on_grid(history, grid):
+    """{k: row} for the rows at t = k * grid (a cut-back step's times in between are left out)."""
+    rows = {}
+    for row in history:
+        k = round(row["time_s"] / grid)
+        if k > 0 and abs(row["time_s"] - k * grid) < 1e-6 * grid:
+            rows[k] = row
+    return rows
+
+
+def errors(result, reference, grid):
+    """Largest differences from the reference over the times both have."""
+    mine, ref = on_grid(result["history"], grid), on_grid(reference["history"], grid)
+    common = sorted(set(mine) & set(ref))
+    found = {"times": len(common)}
+    for key, column in (("tension", "pipe_top_tension_kN"), ("touchdown", "pipe_touchdown_x_m")):
+        values = [ref[k][column] for k in common]
+        error = max(abs(mine[k][column] - ref[k][column]) for k in common)
+        span = max(values) - min(values)
+        found[key] = error
+        found[key + "_relative"] = error / span if span > 0 else float("nan")
+    a, b = result["node"], reference["node"]
+    found["node"] = max(math.sqrt(sum((mine[k]["%s_u%s_m" % (a, c)] - ref[k]["%s_u%s_m" % (b, c)]) ** 2
+                                      for c in "xyz")) for k in common)
+    return found
+
+
+def print_table(name, rows, reference_label, reference):
+    tension = [row["pipe_top_tension_kN"] for row in reference["history"]]
+    touchdown = [row["pipe_touchdown_x_m"] for row in reference["history"]]
+    print("\n%s (reference: %s, wall %.2f s, pipelay total %.2f s; top tension %.2f-%.2f kN, "
+          "touchdown x %.2f-%.2f m)" % (name, reference_label, reference["wall"], reference["total"],
+                                         min(tension), max(tension), min(touchdown), max(touchdown)))
+    print("%-30s %10s %7s %10s %7s %9s %8s %6s %8s %6s %6s %4s" % (
+        "variant", "tension kN", "of rng", "TDP x m", "of rng", "C |du| m", "wall s", "/ref", "total s",
+        "steps", "it/st", "cut"))
+    for label, result, error in rows:
+        if "failed" in result:
+            print("%-30s failed after %.2f s: %s" % (label, result["wall"], result["failed"]))
+            continue
+        print("%-30s %10.4g %6.2g%% %10.4g %6.2g%% %9.3g %8.2f %6.2f %8.2f %6d %6.2f %4d" % (
+            label, error["tension"], 100 * error["tension_relative"], error["touchdown"],
+            100 * error["touchdown_relative"], error["node"], result["wall"], result["wall"] / reference["wall"],
+            result["total"],
+            result["steps"], result["iterations"], result["cut"]))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--pipelay", default=os.path.join(ROOT, "build", "pipelay"))
+    parser.add_argument("--studies", nargs="+", choices=STUDIES, default=STUDIES)
+    parser.add_argument("--duration", type=float, default=180.0, help="length of the lay stage, s")
+    parser.add_argument("--plot", metavar="FILE.png", help="error against wall time (log-log)")
+    args = parser.parse_args()
+    if args.plot:
+        from plotting import pyplot
+        plt = pyplot()  # before the runs: it may start this script again under another Python
+    base = open(SCENE).read()
+    base = re.sub(r"duration: 180\b", "duration: %g" % args.duration, base, count=1)
+    print("%s, lay stage %g s, %s" % (os.path.relpath(SCENE, ROOT), args.duration, args.pipelay))
+    series = {}
+    with tempfile.TemporaryDirectory(prefix="pipelay_error_study_") as work:
+        for name in args.studies:
+            variants, (reference_label, reference_text), grid = study(name, base)
+            reference = run(args.pipelay, reference_text, work, name + "_reference")
+            if "failed" in reference:
+                print("\n%s: the reference (%s) failed: %s" % (name, reference_label, reference["failed"]))
+                continue
+            rows = []
+            for i, (label, text) in enumerate(variants):
+                result = run(args.pipelay, text, work, "%s_%d" % (name, i))
+                rows.append((label, result, None if "failed" in result else errors(result, reference, grid)))
+            print_table(name, rows, reference_label, reference)
+            series[name] = [(result["wall"], error) for _, result, error in rows if error]
+
+    if args.plot:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+        for ax, key, title in ((axes[0], "tension_relative", "top tension"),
+                               (axes[1], "touchdown_relative", "touchdown x")):
+            for name, points in series.items():
+                points = [(wall, error[key]) for wall, error in points if error[key] > 0]
+                if points:
+                    style = "o" if name == "effects" else "o-"  # the effects are not a sequence
+                    ax.loglog([p[0] for p in points], [p[1] for p in points], style, label=name)
+            ax.set_xlabel("wall time [s]")
+            ax.set_ylabel("max |error| / reference range")
+            ax.set_title("%s, %g s of lay" % (title, args.duration))
+            ax.grid(alpha=0.3, which="both")
+            ax.legend()
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
+        print("\nwrote %s" % args.plot)
+
+
+if __name__ == "__main__":
+    main()
