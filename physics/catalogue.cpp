@@ -130,7 +130,8 @@ const std::vector<ModuleInfo>& moduleCatalogue() {
         choice("kinematics", {"per_step", "exact"}, "per_step",
                "how hydrodynamics and buoyancy evaluate the sea in a time step: once per step, "
                "then to first order in each point's motion (per_step), or at every Newton iterate "
-               "(exact; about 50 times the cost with 100 components)")},
+               "(exact; the dynamic J-lay's 100 components at 21 nodes: 2-3 times the evaluation "
+               "time, 1.5-2 times the whole run)")},
        {"gravity", "surface_level", "water_depth"},
        [](const ModuleParameters& p, const Model&, const Environment& environment) {
          return std::unique_ptr<PhysicsModule>(new Waves(p, environment));

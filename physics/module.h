@@ -88,6 +88,11 @@ class PhysicsModule {
   // The name the scene uses for this module (its key under `modules:`).
   virtual std::string name() const = 0;
   virtual void addContributions(const EvaluationContext& context, ContributionSink& sink) const = 0;
+  // Whether the module's forces act at the end of a time step, F(x_n+1), instead of HHT's average
+  // (1 + alpha) F(x_n+1) - alpha F(x_n). For forces that switch on and off (contact): the average
+  // carries a contact force into the step after the node has left the seabed, which kicks it back
+  // up; in the dynamic J-lay at dt = 0.05 s seabed nodes bounced 0.6 m high after 45 s.
+  virtual bool actsAtStepEnd() const { return false; }
   // Called before the Newton iterations of a step, with the step's start configuration and the
   // time the step solves for: a module may prepare what stays fixed during the step (the sea at
   // that time, say). Evaluations at another time must not rely on it.

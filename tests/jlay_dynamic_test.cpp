@@ -61,6 +61,20 @@ TEST(JLayDynamic, SeaFromTheMirrorHeadingMirrorsTheLateralMotion) {
   EXPECT_GT(lateral, 0.1);  // there is lateral motion to mirror
 }
 
+// The seabed's stiff penalty contact (2 pi sqrt(m / p) = 0.023 s per node) is neither resolved
+// nor swamped at dt = 0.05 s: with the contact force HHT-averaged like the others, the average
+// carried it into the steps after a node had left the bed, and node A bounced up to 0.6 m after
+// 45 s while every step converged. At the step's end (PhysicsModule::actsAtStepEnd) it rests.
+TEST(JLayDynamic, HalfTheTimeStepKeepsThePipeOnTheSeabed) {
+  std::string text = replaced(fileText(kScene), "time_step: 0.1", "time_step: 0.05");
+  const LayRun r = run(replaced(text, "duration: 180", "duration: 70"));
+  ASSERT_EQ(r.states.size(), 1400u);
+  const double rest = r.states.front().position[3].z();
+  double lift = 0;
+  for (const Configuration& c : r.states) lift = std::max(lift, std::abs(c.position[3].z() - rest));
+  EXPECT_LT(lift, 1e-3);
+}
+
 TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
   const LayRun r = run(fileText(kScene));
   ASSERT_EQ(r.states.size(), 1800u);  // no step failed for good

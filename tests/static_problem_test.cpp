@@ -1,6 +1,7 @@
 // The assembled problem the solver sees: its Jacobian (beam + gravity + line load + fixed and
 // follower nodal loads + prescribed DOF, in the solver's incremental-rotation variables) against a
-// central finite difference of its residual, at a deformed large-rotation state.
+// central finite difference of its residual, at a deformed large-rotation state; and the same for
+// an HHT time step with seabed contact and friction, whose force acts at the step's end.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -8,6 +9,7 @@
 #include "beam/corotational_beam.h"
 #include "gravity/gravity.h"
 #include "line_load/line_load.h"
+#include "seabed/seabed.h"
 #include "stages/static_problem.h"
 
 namespace pipelay {
@@ -20,6 +22,30 @@ Eigen::MatrixXd denseJacobian(const BlockGraph& g, const std::vector<double>& va
       for (int a = 0; a < 6; ++a)
         for (int b = 0; b < 6; ++b) J(6 * r + a, 6 * g.columns[k] + b) = values[g.valueIndex(r, a, k, b)];
   return J;
+}
+
+// The problem's Jacobian at x against central differences of its residual: as a whole, and per
+// column, so that a small module's error cannot hide behind the beam's stiffness.
+void expectJacobianMatchesDifferences(StaticProblem& problem, const BlockGraph& graph,
+                                      const std::vector<double>& x) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> residual(n), values(36 * graph.blockCount());
+  ASSERT_TRUE(problem.evaluate(x.data(), residual.data(), values.data()));
+  const Eigen::MatrixXd J = denseJacobian(graph, values);
+  Eigen::MatrixXd fd(n, n);
+  const double h = 1e-6;
+  std::vector<double> plus(n), minus(n);
+  for (int j = 0; j < n; ++j) {
+    std::vector<double> xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    ASSERT_TRUE(problem.evaluate(xp.data(), plus.data(), nullptr));
+    ASSERT_TRUE(problem.evaluate(xm.data(), minus.data(), nullptr));
+    for (int i = 0; i < n; ++i) fd(i, j) = (plus[i] - minus[i]) / (2 * h);
+  }
+  EXPECT_LT((fd - J).norm() / J.norm(), 1e-6);
+  for (int j = 0; j < n; ++j)
+    EXPECT_LT((fd.col(j) - J.col(j)).norm(), 1e-6 * J.col(j).norm() + 1e-3) << "column " << j;
 }
 
 TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
@@ -70,25 +96,62 @@ TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
   std::vector<double> x(n);
   for (int i = 0; i < n; ++i) x[i] = (i % 6 < 3 ? 0.05 : 0.35) * u(rng);
 
-  std::vector<double> residual(n), values(36 * map.graph.blockCount());
-  ASSERT_TRUE(problem.evaluate(x.data(), residual.data(), values.data()));
-  const Eigen::MatrixXd J = denseJacobian(map.graph, values);
+  expectJacobianMatchesDifferences(problem, map.graph, x);
+}
 
-  Eigen::MatrixXd fd(n, n);
-  const double h = 1e-6;
-  std::vector<double> plus(n), minus(n);
-  for (int j = 0; j < n; ++j) {
-    std::vector<double> xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    ASSERT_TRUE(problem.evaluate(xp.data(), plus.data(), nullptr));
-    ASSERT_TRUE(problem.evaluate(xm.data(), minus.data(), nullptr));
-    for (int i = 0; i < n; ++i) fd(i, j) = (plus[i] - minus[i]) / (2 * h);
+// A time step (alpha = -0.3) of a pipe pressed into the seabed at some nodes, sliding against
+// friction at others: the HHT residual with the contact force at the step's end, M a_n+1 and the
+// velocity-dependent terms through Newmark's rates.
+TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
+  Model model;
+  PipeSection section;
+  section.outerDiameter = 0.32385;
+  section.wallThickness = 0.0175;
+  section.youngsModulus = 207e9;
+  section.poissonRatio = 0.3;
+  section.density = 7850;
+  section.deriveStiffness();
+  model.sections.push_back(section);
+  model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86), Eigen::Vector3d(12, 0, -49.86),
+                        {3.0, 4.0, 2.0, 3.0});
+  Environment environment;
+  environment.waterDepth = 50;
+  ModuleParameters seabed;
+  seabed.set("penalty", 1.0e6);
+  seabed.set("axial_friction", 0.3);
+  seabed.set("lateral_friction", 0.5);
+  seabed.set("mobilisation_distance", 0.02);
+  std::vector<std::unique_ptr<PhysicsModule>> modules;
+  modules.push_back(std::make_unique<CorotationalBeam>());
+  modules.push_back(std::make_unique<Gravity>());
+  modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  ASSERT_TRUE(modules.back()->actsAtStepEnd());
+
+  const DofMap map = DofMap::build(model, 0, 1);
+  Timers timers;
+  StaticProblem problem(model, environment, modules, map, timers);
+  problem.setDynamics(false, 0, 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  TimeStep step;
+  step.dt = 0.05;
+  step.alpha = -0.3;
+  step.time = 0.05;
+  for (int i = 0; i < 6 * model.nodeCount(); ++i) step.previousForce.push_back(1e3 * u(rng));
+  problem.setTimeStep(&step);
+  Configuration start = Configuration::reference(model);
+  for (int n = 0; n < model.nodeCount(); ++n) {
+    start.position[n] += Eigen::Vector3d(0.02 * u(rng), 0.02 * u(rng), 0.05 * u(rng));
+    start.velocity[n] << 0.3 * u(rng), 0.3 * u(rng), 0.1 * u(rng), 0.1 * u(rng), 0, 0;
+    start.acceleration[n] << u(rng), u(rng), u(rng), 0, 0.2 * u(rng), 0;
   }
-  EXPECT_LT((fd - J).norm() / J.norm(), 1e-6);
-  // Columnwise too, so that a small module's error cannot hide behind the beam's stiffness.
-  for (int j = 0; j < n; ++j)
-    EXPECT_LT((fd.col(j) - J.col(j)).norm(), 1e-6 * J.col(j).norm() + 1e-3) << "column " << j;
+  problem.setStep(start, 1.0, {}, {});
+
+  // Small increments (within the friction's mobilisation distance): smooth around the iterate.
+  const int n = 6 * model.nodeCount();
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = (i % 6 < 3 ? 0.004 : 0.01) * u(rng);
+  expectJacobianMatchesDifferences(problem, map.graph, x);
 }
 
 }  // namespace

@@ -42,20 +42,20 @@ TEST(StaticScenes, CantileverSmallTipLoadMatchesBeamTheory) {
 }
 
 TEST(StaticScenes, PrescribedTipMotionOnAFineMeshConvergesInOneStep) {
-  // 500 elements of 2 cm; the tip is moved 0.1 m sideways in one load step, the root clamped but
-  // free to slide axially (no membrane force). Newton starts from the unmoved state, so its first
-  // iteration spreads the motion over the beam (4 iterations); starting with only the tip moved
-  // stretches the last element to five times its length (14 iterations). Reaction:
-  // 3 EI delta / L^3 = 300 N, to the geometric nonlinearity, (delta / L)^2 = 1e-4.
+  // 500 elements of 2 cm; the tip is moved 0.5 m sideways in one load step, the root clamped but
+  // free to slide axially (no membrane force). Started with only the tip moved, the last element
+  // is stretched to 25 times its length and Newton fails; the step is then solved from the
+  // unmoved state, whose first iteration spreads the motion over the beam, instead of being cut
+  // back. Reaction 3 EI delta / L^3 = 1500 N, to the geometric nonlinearity, (delta / L)^2.
   std::string text = cantilever(500, "force: [0, 0, 0]", 1);
   text.replace(text.find("[{node: pipe.start, fix: all}]"), 30,
                "[{node: pipe.start, fix: [y, z, rx, ry, rz]}, "
-               "{node: pipe.end, displacement: [0, 0, -0.1]}]");
+               "{node: pipe.end, displacement: [0, 0, -0.5]}]");
   SceneRun run(parseScene(text, "fine.yaml"));
   EXPECT_EQ(run.figures.at("stage load steps"), 1);
-  EXPECT_LE(run.figures.at("stage load newton iterations"), 6);
-  EXPECT_NEAR(std::abs(run.figures.at("reaction pipe.end Fz")), 300.0, 300.0 * 1e-3);
-  EXPECT_NEAR(run.position(run.lastNode()).z(), -0.1, 1e-12);
+  EXPECT_LE(run.figures.at("stage load newton iterations"), 8);
+  EXPECT_NEAR(std::abs(run.figures.at("reaction pipe.end Fz")), 1500.0, 1500.0 * 1e-2);
+  EXPECT_NEAR(run.position(run.lastNode()).z(), -0.5, 1e-12);
 }
 
 TEST(StaticScenes, EndMomentRollsCantileverIntoFullCircle) {

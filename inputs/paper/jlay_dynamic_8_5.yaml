@@ -14,7 +14,9 @@
 # the friction's mobilisation distance, for numerical reasons:
 #  - alpha = -0.3 (near -1/3, the strongest HHT damping of high frequencies): with alpha = -0.1 the stiff,
 #    undamped penalty contact (2 pi sqrt(m/p) = 0.02 s against dt = 0.1 s) feeds energy into the
-#    nodes near the anchor, which end up bouncing up to 1 m off the bed after ~50 s;
+#    nodes near the anchor, which end up bouncing up to 0.8 m off the bed after ~50 s. (The seabed's
+#    force acts at each step's end, not HHT-averaged: averaged, smaller steps, 0.05 and 0.025 s,
+#    bounced too; see README, "Contact in time steps".)
 #  - mobilisation_distance 0.02 m: with the paper's stick stiffness mu * penalty (5e7 N/m per node)
 #    Newton cycles between the two slip directions (physics/seabed/seabed.h): 7 iterations per step
 #    and backtracking; with 20 mm, 2.9 per step.

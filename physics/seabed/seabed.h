@@ -78,6 +78,7 @@ class Seabed : public PhysicsModule {
   Seabed(const ModuleParameters& parameters, const Model& model, const Environment& environment);
   std::string name() const override { return "seabed"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  bool actsAtStepEnd() const override { return true; }  // contact: see PhysicsModule
   void commit(const EvaluationContext& context) override;
   // The friction anchors and directions of every node.
   void saveState(ModuleState& state) const override;

@@ -192,7 +192,8 @@ class WaveField {
   // per step at the step's start configuration, then to first order in each point's motion
   // during the step (a Taylor expansion with the gradients: the error is of order (k dx)^2, k the
   // wave number, dx the motion within one step: 1e-4 for the paper's J-lay); false, at every
-  // Newton iterate (every component at every point: ~100 times the cost of a Morison element).
+  // Newton iterate (every component at every point: with 100 components, several times the cost
+  // of a Morison element).
   void setLinearisedPerStep(bool perStep) { linearisedPerStep_ = perStep; }
   bool linearisedPerStep() const { return linearisedPerStep_; }
 

@@ -220,21 +220,35 @@ void StageRunner::runStatic(const StageSpec& stage, int index, const RunOptions&
       predictor = lastIncrement;
       for (double& v : predictor) v *= (trial - lambda) / lastStep;
     }
-    std::vector<double> x = problem_.initialIncrement(predictor.empty() ? nullptr : &predictor);
-    SolveReport report = solver_->solve(x);
+    // Without one (a stage's first step), Newton starts with the prescribed DOF moved and the rest
+    // where it was. Where that fails, the step is tried once more from the start state itself,
+    // before it is cut back: Newton's first iteration then spreads the prescribed motion over the
+    // structure (StaticProblem::initialIncrement). Neither start is the better one everywhere: the
+    // first fails when the motion strains short elements next to the moved node (2 cm elements,
+    // the 10^4-element J-lay), the second when the start's tangent is nearly singular (a slack
+    // cable left hanging by a released support, inputs/installation/laydown.yaml).
+    const std::vector<double> still(predictor.empty() ? 6 * model_.nodeCount() : 0, 0.0);
+    const std::vector<double>* first = predictor.empty() ? &still : &predictor;
+    const std::vector<double>* fromStart = nullptr;
     std::vector<double> increment;
     Configuration accepted;
-    if (report.converged) {
-      increment = allGather(x);
-      accept(increment, report, accepted);
+    SolveReport report;
+    for (const std::vector<double>* start : {first, fromStart}) {
+      std::vector<double> x = problem_.initialIncrement(start);
+      report = solver_->solve(x);
+      if (report.converged) {
+        increment = allGather(x);
+        accept(increment, report, accepted);
+      }
+      timers_.add("solver linear", report.linearSolveSeconds);
+      timers_.add("solver evaluate", report.evaluateSeconds);
+      ++attempt;
+      if (writer) writer->recordStep({attempt, trial, report.converged, report});
+      if (root && !options.quiet)
+        std::printf("stage %s: step %d, load factor %.6g: %s\n", stage.name.c_str(), attempt,
+                    trial, describe(report).c_str());
+      if (report.converged || !predictor.empty()) break;
     }
-    timers_.add("solver linear", report.linearSolveSeconds);
-    timers_.add("solver evaluate", report.evaluateSeconds);
-    ++attempt;
-    if (writer) writer->recordStep({attempt, trial, report.converged, report});
-    if (root && !options.quiet)
-      std::printf("stage %s: step %d, load factor %.6g: %s\n", stage.name.c_str(), attempt, trial,
-                  describe(report).c_str());
 
     if (!report.converged) {
       step = 0.5 * (trial - lambda);

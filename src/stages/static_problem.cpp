@@ -40,7 +40,7 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const std::vector<std::unique_ptr<PhysicsModule>>& modules,
                              const DofMap& map, Timers& timers)
     : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
-      assembler_(map), rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
+      assembler_(map), stepEndAssembler_(map), rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
   refreshElements();
 }
 
@@ -57,6 +57,29 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
     if (!active(*module)) continue;
     ScopedTimer timer(timers_, "module " + module->name());
     module->beginStep(context);
+  }
+  stepEndStart_.clear();
+  if (timeStep_ && anyActsAtStepEnd()) {
+    stepEndStart_.assign(kDofPerNode * map_.graph.ownedCount(), 0.0);
+    assembleStepEnd(start_, stepEndStart_.data(), nullptr);
+  }
+}
+
+bool StaticProblem::anyActsAtStepEnd() const {
+  return std::any_of(modules_.begin(), modules_.end(), [this](const auto& m) {
+    return active(*m) && m->actsAtStepEnd();
+  });
+}
+
+void StaticProblem::assembleStepEnd(const Configuration& trial, double* residual, double* jacobian) {
+  stepEndAssembler_.start(residual, jacobian, &rotationTangent_);
+  const EvaluationContext context{model_, trial, environment_, localElements_, moduleLoadFactor_,
+                                  timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt),
+                                  stepTime(), stiffnessDamping_};
+  for (const auto& module : modules_) {
+    if (!active(*module) || !module->actsAtStepEnd()) continue;
+    ScopedTimer timer(timers_, "module " + module->name());
+    module->addContributions(context, stepEndAssembler_);
   }
 }
 
@@ -258,6 +281,13 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
     lastIncrement_.assign(x, x + owned);  // owned nodes come first in the overlap
     lastForce_.assign(residual, residual + owned);
     addInertia(residual, jacobian);
+    if (!stepEndStart_.empty()) {  // R - alpha (S(x_n+1) - S(x_n)), tangent K - alpha K_S
+      std::vector<double> S(owned), K(jacobian ? 36 * g.blockCount() : 0);
+      assembleStepEnd(trial_, S.data(), jacobian ? K.data() : nullptr);
+      const double alpha = timeStep_->alpha;
+      for (int i = 0; i < owned; ++i) residual[i] -= alpha * (S[i] - stepEndStart_[i]);
+      for (size_t i = 0; i < K.size(); ++i) jacobian[i] -= alpha * K[i];
+    }
   }
 
   // Prescribed DOF: replace their equations by "increment = prescribed value".

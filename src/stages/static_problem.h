@@ -3,6 +3,8 @@
 // step's start configuration. Prescribed DOF get the row "increment = prescribed value"; the rest
 // is the assembled residual of the modules and the nodal loads, and in a time step
 //   R = M a_n+1 + (1 + alpha) F(x_n+1, v_n+1) - alpha F(x_n, v_n)          (formulation.md §7)
+// (the forces of modules that act at the step's end, contact, enter as F(x_n+1) instead:
+// R - alpha (S(x_n+1) - S(x_n)) for their part S; PhysicsModule::actsAtStepEnd)
 // with Newmark's a_n+1 = (d - dt v_n - dt^2 (1/2 - beta) a_n) / (beta dt^2) and
 // v_n+1 = v_n + dt ((1 - gamma) a_n + gamma a_n+1), beta = (1 - alpha)^2 / 4, gamma = 1/2 - alpha.
 // Rotations: the same update on the incremental rotation vector dtheta (R_n+1 = exp(dtheta) R_n)
@@ -129,6 +131,10 @@ class StaticProblem : public NonlinearProblem {
 
  private:
   void assemble(const Configuration& trial, double* residual, double* jacobian);
+  // The part S of F (and its tangent, when jacobian is not null) of the modules that act at a time
+  // step's end (PhysicsModule::actsAtStepEnd), into outputs of the owned rows' size.
+  void assembleStepEnd(const Configuration& trial, double* residual, double* jacobian);
+  bool anyActsAtStepEnd() const;
   // Adds the HHT terms to an assembled F and K: (1 + alpha) F - alpha F_n + M a, and the tangent
   // (1 + alpha) K + M / (beta dt^2).
   void addInertia(double* residual, double* jacobian) const;
@@ -149,6 +155,7 @@ class StaticProblem : public NonlinearProblem {
   const DofMap& map_;
   Timers& timers_;
   Assembler assembler_;
+  Assembler stepEndAssembler_;  // the part of F that acts at a time step's end
 
   Configuration start_, trial_;
   double moduleLoadFactor_ = 1.0;
@@ -165,6 +172,7 @@ class StaticProblem : public NonlinearProblem {
   double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
   // The last evaluation in a time step: its increment and F (owned rows).
   std::vector<double> lastIncrement_, lastForce_;
+  std::vector<double> stepEndStart_;  // S(x_n): the step-end part of F at the step's start
 };
 
 }  // namespace pipelay
