@@ -15,9 +15,11 @@
 #   build/pipelay inputs/installation/abandonment_recovery.yaml -o out/ar
 #   build/pipelay inputs/installation/abandonment_recovery.yaml -o out/ar_recovered \
 #     --restart out/ar/checkpoints/05_leave_end.h5 --from-stage recover
-# Known gap (physics/buoyancy/buoyancy.h): the step between the pipe's and the wire's areas at their
-# joint carries no water pressure, so the pipe end acts as an open end and the winch tension is
-# too high by up to P (A_pipe - A_wire), about 36 kN at 45 m depth (on the safe side for the winch).
+# Buoyancy by the effective-tension model (physics/buoyancy/buoyancy.h): Archimedes' force on each
+# element, so the joint of pipe and wire, and the pipe end the release leaves, are capped ends. The
+# pressure model (the paper's) leaves the step between the pipe's and the wire's areas without
+# water pressure: the pipe end then acts as an open end, the winch tension is too high by up to
+# P (A_pipe - A_wire), about 36 kN at 45 m, and the laid pipe keeps an effective tension of q_b h.
 title: "Abandonment and recovery of the J-lay pipe on its A&R cable"
 sections:
   - name: table4
@@ -51,7 +53,7 @@ environment:
 modules:
   beam: {}
   gravity: {}
-  buoyancy: {}
+  buoyancy: {model: effective_tension}
   seabed: {penalty: 1.0e8, axial_friction: 0, lateral_friction: 0.5, mobilisation_distance: 0.02}
   vessel: {reference: [0, 0, 10], heading: 0}
   hydrodynamics: {drag_coefficient: 1.0, added_mass_coefficient: 1.0}

@@ -26,9 +26,9 @@
 // load: no follower end caps, and a joint of two sections (pipe and A&R cable) needs nothing
 // special; the wall strain it implies differs by q_b h / EA (1e-5 for the J-lay pipe). Tested:
 // Archimedes for any shape and across joints, its tangent, and the paper's static J-lay (top
-// tension within 1e-5 of the pressure model's). Not yet understood: in the lay-down scene's
-// release stage the laid pipe keeps a compressive effective force and goes on oscillating, where
-// the pressure model settles flat; the installation scenes therefore keep the pressure model.
+// tension within 1e-5 of the pressure model's). The installation scenes use it. (Their released
+// pipe used to go on oscillating on the seabed with it: that was the HHT-averaged contact force,
+// see PhysicsModule::actsAtStepEnd, not this model.)
 #pragma once
 
 #include <vector>
