@@ -25,8 +25,8 @@ SubmersionFactors<N> submersionFactors(const Dual<N>& h1, const Dual<N>& h2) {
   const D hb2 = hb * hb, hb3 = hb2 * hb, hb4 = hb3 * hb;
   const D near = 0.5 * hb2;  // force factor of the dry node, b2 of (23)
   const D far = hb - near;   // force factor of the wet node
-  const D wetMoment = D(0.25) * hb4 - D(2.0 / 3.0) * hb3 + D(0.5) * hb2;
-  const D dryMoment = D(0.25) * hb4 - D(1.0 / 3.0) * hb3;
+  const D wetMoment = 0.25 * hb4 - (2.0 / 3.0) * hb3 + 0.5 * hb2;
+  const D dryMoment = 0.25 * hb4 - (1.0 / 3.0) * hb3;
   if (firstWet) return {far, near, wetMoment, dryMoment};
   return {near, far, -dryMoment, -wetMoment};
 }

@@ -125,6 +125,28 @@ TEST(Buoyancy, TangentMatchesCentralDifferenceIncludingSurfaceCrossing) {
       }
 }
 
+TEST(Buoyancy, ForceWithoutTangentEqualsTheTangentEvaluationsForce) {
+  // Without dF the force is evaluated on values alone: the same arithmetic, so the same numbers.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}};
+  for (const auto& z : depths)
+    for (bool moments : {true, false})
+      for (bool effective : {false, true}) {
+        const BuoyancyOptions o{moments, true, true, effective};
+        const Eigen::Vector3d x1(u(rng), u(rng), z[0]), x2(8 + u(rng), 2 * u(rng), z[1]);
+        const Eigen::Vector3d chord = (x2 - x1).normalized();
+        const Eigen::Vector3d a1 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        const Eigen::Vector3d a2 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        Matrix12d K;
+        const Vector12d withTangent = elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, true, true, o, &K, 7.5);
+        const Vector12d alone = elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, true, true, o, nullptr, 7.5);
+        EXPECT_LE((alone - withTangent).cwiseAbs().maxCoeff(),
+                  1e-15 * withTangent.cwiseAbs().maxCoeff())
+            << "z " << z[0] << " " << z[1];
+      }
+}
+
 TEST(Buoyancy, EffectiveTensionModelGetsArchimedesAcrossAJointOfTwoSections) {
   // A pipe (100 m, D = 0.32385 m) and a wire (50 m, D = 0.064 m) in one line inclined at 30
   // degrees, submerged and held at every node: the supports hold exactly Archimedes' force on the

@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "hydrodynamics/morison.h"
 
@@ -305,6 +306,34 @@ TEST(Morison, VelocityDerivativeIsTheDragDampingOfTheLinearisedLaw) {
       2.0 * 0.5 * kRho * c.dragNormal * c.diameter * (vr.norm() * P + vr * vr.transpose() / vr.norm());
   EXPECT_LT((-Kv.block<3, 3>(0, 0) - expected).norm(), 1e-12 * expected.norm());
   EXPECT_EQ((Kv.block<3, 3>(0, 6).norm()), 0.0);  // node 1's force does not see node 2's velocity
+}
+
+TEST(Morison, LoadWithoutDerivativesEqualsTheDerivativeEvaluationsLoad) {
+  // Without dFdx and dFdv the load is evaluated on values alone: the same arithmetic, so the same
+  // numbers; submerged, cut by the surface either way, and dry.
+  AiryWave wave;
+  wave.t = 2.3;
+  wave.current = CurrentProfile({{0, 1.0, 0.2}, {30, 0.4, 0.9}});
+  const Field field = [&](const Eigen::Vector3d& x) { return wave.at(x); };
+  const Eigen::Vector3d v1(0.3, -0.2, 0.5), v2(-0.4, 0.1, 0.2);
+  const Eigen::Vector3d deep(2, 0.5, -12), wet(2, 0.5, -2.5), dry(9, -1, 0.8);
+  const std::pair<Eigen::Vector3d, Eigen::Vector3d> elements[] = {
+      {deep, wet}, {wet, dry}, {dry, wet}, {dry, dry + Eigen::Vector3d(5, 0, 0)}};
+  for (double ct : {0.0, 0.006})
+    for (const auto& [x1, x2] : elements) {
+      const MorisonCoefficients c = coefficients(1.1, 0.9, ct);
+      Matrix12d Kx, Kv;
+      const Vector12d withDerivatives = loadAt(x1, x2, v1, v2, field, c, &Kx, &Kv);
+      const double tolerance = 1e-15 * withDerivatives.cwiseAbs().maxCoeff();
+      EXPECT_LE((loadAt(x1, x2, v1, v2, field, c) - withDerivatives).cwiseAbs().maxCoeff(), tolerance);
+      // Only one of the two derivatives asked for: that one is the same too.
+      Matrix12d onlyKx, onlyKv;
+      EXPECT_LE((loadAt(x1, x2, v1, v2, field, c, &onlyKx) - withDerivatives).cwiseAbs().maxCoeff(),
+                tolerance);
+      loadAt(x1, x2, v1, v2, field, c, nullptr, &onlyKv);
+      EXPECT_EQ(onlyKx, Kx);
+      EXPECT_EQ(onlyKv, Kv);
+    }
 }
 
 // ---- the water surface ----

@@ -75,7 +75,8 @@ Eigen::Vector3d morisonLoadPerLength(const Eigen::Vector3d& e1, const Eigen::Vec
 // The external Morison load (N, N m) on one element's nodes [F1 M1 F2 M2] (the scheme above), and
 // when asked its derivatives: dFdx with respect to [du1 w1 du2 w2] (w: spins; those columns are
 // zero), dFdv with respect to the nodal velocities [v1 omega1 v2 omega2] (angular-velocity columns
-// zero). The sign is that of the load; a residual carrying -F_ext takes -F, -dFdx, -dFdv.
+// zero); with neither asked for, nothing is differentiated. The sign is that of the load; a
+// residual carrying -F_ext takes -F, -dFdx, -dFdv.
 // x1, x2: node positions; v1, v2: node velocities; surface: z of the (instantaneous) water surface.
 Vector12d elementMorison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                          const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,

@@ -15,7 +15,10 @@
 //  (d) linearSolve: the "banded" linear solver alone on the Jacobian at the start of the same
 //      chains, one factorisation + solve per benchmark iteration (after an untimed one that sets
 //      it up), with Method "auto" (block-tridiagonal LU, as NewtonSolver uses it) and "band"
-//      (LAPACK band LU, the fallback and the previous solver).
+//      (LAPACK band LU, the fallback and the previous solver);
+//  (e) buoyancyCall, morisonCall: one elementBuoyancy / elementMorison (the J-lay's pipe and
+//      coefficients), with and without the tangent, on an element fully under water and on one
+//      crossing the surface, cycling over 64 random states of each.
 //
 // The chain is a riser: a vertical steel pipe (Table 4's section, 1 m elements) hanging from a
 // clamped top under its own weight, started from a gently wavy shape (all local rotations nonzero)
@@ -33,13 +36,16 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "assembly/dof_map.h"
 #include "beam/corotational_beam.h"
 #include "beam/corotational_element.h"
 #include "beam/corotational_element_reference.h"
+#include "buoyancy/buoyancy.h"
 #include "gravity/gravity.h"
+#include "hydrodynamics/morison.h"
 #include "model/configuration.h"
 #include "model/model.h"
 #include "solver/banded_solver.h"
@@ -326,9 +332,104 @@ void linearSolve(benchmark::State& state) {
   state.SetLabel(lows->description() + ", " + chainLabel(pipe));
 }
 
+// ---------------------------------------------------------------------------------------------
+// (e) One buoyancy / Morison element call.
+
+// A 10 m element of a gently curved pipe (nodal axes up to 0.05 rad off the chord), with moving
+// nodes in a moving sea (wave kinematics and their gradients of the order of a 3 m sea). Wet: both
+// nodes 20-40 m deep; crossing: node 1 wet, node 2 dry, or the other way round.
+struct HydroElement {
+  Eigen::Vector3d x1, x2, axis1, axis2, v1, v2;
+  pipelay::WaterKinematics water1, water2;
+};
+
+std::vector<HydroElement> randomHydroElements(bool crossing) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto vector = [&](double scale) {
+    return Eigen::Vector3d(scale * unit(rng), scale * unit(rng), scale * unit(rng));
+  };
+  const auto matrix = [&](double scale) {
+    Eigen::Matrix3d m;
+    for (int j = 0; j < 3; ++j) m.col(j) = vector(scale);
+    return m;
+  };
+  const auto water = [&] {
+    pipelay::WaterKinematics w;
+    w.velocity = vector(1.0);
+    w.acceleration = vector(0.8);
+    w.velocityGradient = matrix(0.1);
+    w.accelerationGradient = matrix(0.1);
+    return w;
+  };
+  std::vector<HydroElement> states(64);
+  for (size_t i = 0; i < states.size(); ++i) {
+    HydroElement& s = states[i];
+    s.x1 = Eigen::Vector3d(100 * unit(rng), 5 * unit(rng), crossing ? -2.5 : -30 + 10 * unit(rng));
+    const Eigen::Vector3d chord = Eigen::Vector3d(8, unit(rng), crossing ? 4 : 3 * unit(rng));
+    s.x2 = s.x1 + 10 * chord.normalized();
+    if (crossing && i % 2) std::swap(s.x1, s.x2);
+    const Eigen::Vector3d e1 = (s.x2 - s.x1).normalized();
+    s.axis1 = pipelay::rotationMatrix(vector(0.05)) * e1;
+    s.axis2 = pipelay::rotationMatrix(vector(0.05)) * e1;
+    s.v1 = vector(0.5);
+    s.v2 = vector(0.5);
+    s.water1 = water();
+    s.water2 = water();
+  }
+  return states;
+}
+
+const char* hydroLabel(bool crossing, bool tangent) {
+  if (crossing) return tangent ? "crossing the surface, residual + tangent"
+                               : "crossing the surface, residual only";
+  return tangent ? "under water, residual + tangent" : "under water, residual only";
+}
+
+void buoyancyCall(benchmark::State& state) {
+  const bool crossing = state.range(0) != 0, tangent = state.range(1) != 0;
+  const pipelay::PipeSection pipe = steelPipe();
+  const double qb = pipe.outerArea() * 1025 * 9.81;  // empty pipe
+  const pipelay::BuoyancyOptions options;
+  const std::vector<HydroElement> states = randomHydroElements(crossing);
+  pipelay::Matrix12d dF;
+  size_t i = 0;
+  for (auto _ : state) {
+    const HydroElement& s = states[i++ % states.size()];
+    pipelay::Vector12d F = pipelay::elementBuoyancy(s.x1, s.x2, s.axis1, s.axis2, qb, 0.0, false,
+                                                    false, options, tangent ? &dF : nullptr);
+    benchmark::DoNotOptimize(F);
+    benchmark::DoNotOptimize(dF);
+  }
+  state.SetLabel(hydroLabel(crossing, tangent));
+}
+
+void morisonCall(benchmark::State& state) {
+  const bool crossing = state.range(0) != 0, tangent = state.range(1) != 0;
+  pipelay::MorisonCoefficients c;  // the J-lay's: C_d = 1, C_a = 1, no skin friction
+  c.diameter = steelPipe().outerDiameter;
+  const std::vector<HydroElement> states = randomHydroElements(crossing);
+  pipelay::Matrix12d dFdx, dFdv;
+  size_t i = 0;
+  for (auto _ : state) {
+    const HydroElement& s = states[i++ % states.size()];
+    pipelay::Vector12d F =
+        pipelay::elementMorison(s.x1, s.x2, s.v1, s.v2, s.water1, s.water2, c, 0.0,
+                                tangent ? &dFdx : nullptr, tangent ? &dFdv : nullptr);
+    benchmark::DoNotOptimize(F);
+    benchmark::DoNotOptimize(dFdx);
+    benchmark::DoNotOptimize(dFdv);
+  }
+  state.SetLabel(hydroLabel(crossing, tangent));
+}
+
 void elementArguments(benchmark::internal::Benchmark* b) {
   for (int implementation = 0; implementation < 2; ++implementation)
     for (int tangent : {1, 0}) b->Args({implementation, tangent});
+}
+void hydroArguments(benchmark::internal::Benchmark* b) {
+  for (int crossing = 0; crossing < 2; ++crossing)
+    for (int tangent : {1, 0}) b->Args({crossing, tangent});
 }
 void chainArguments(benchmark::internal::Benchmark* b) {
   for (long long elements : kChainLengths) b->Args({elements});
@@ -346,6 +447,8 @@ void chainAndSolverArguments(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(elementCall)->Apply(elementArguments)->Unit(benchmark::kMicrosecond);
+BENCHMARK(buoyancyCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
+BENCHMARK(morisonCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(assembly)->Apply(chainArguments)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(elementLoop)->Apply(chainAndImplementationArguments)->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
