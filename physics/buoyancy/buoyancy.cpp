@@ -113,7 +113,7 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
     // The surface over the element's middle: the wave's when the scene has waves (the pressure
     // is hydrostatic below it; the wave's dynamic pressure is Morison's Froude-Krylov term).
     const Eigen::Vector3d middle = 0.5 * (c.configuration.position[a] + c.configuration.position[b]);
-    const double surface = surface_.over(c, e, middle);
+    const double surface = surfaceOverElement(c, e, middle);
     const Vector12d F = elementBuoyancy(c.configuration.position[a], c.configuration.position[b],
                                         axisA, axisB, qb, surface, lineStart_[a] != 0,
                                         lineEnd_[b] != 0, options_,

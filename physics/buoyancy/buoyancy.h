@@ -64,11 +64,9 @@ class Buoyancy : public PhysicsModule {
   // "effective tension": the wall tension the beam reports plus q_b h at the element's middle,
   // T_e = T_w + p_e A_o - p_i A_i (Sparks): what a cable-model tool calls the tension.
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;
-  void beginStep(const EvaluationContext& context) override { surface_.prepare(context); }
 
  private:
   BuoyancyOptions options_;
-  StepSurface surface_;  // the surface over each element during a time step
   // Per node: first / last node of a line: where F_b3 (capped ends) acts. Not at a joint of two
   // sections (a pipe and its A&R cable), whose step would carry P (A_1 - A_2) along the axis, nor
   // at an end left by a release: put there as a follower load along the nodal axis, as F_b3 is,

@@ -134,8 +134,12 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
         waterOf(a), waterOf(b), k, surface, tangent ? &dFdx : nullptr,
         tangent ? &dFdv : nullptr);
     const Vector12d residual = -F;  // the residual carries -F_ext
-    const Matrix12d K = -(dFdx + c.velocityFactor * dFdv);
-    sink.addPair(a, b, residual, tangent ? &K : nullptr);
+    if (tangent) {
+      const Matrix12d K = -(dFdx + c.velocityFactor * dFdv);
+      sink.addPair(a, b, residual, &K);
+    } else {
+      sink.addPair(a, b, residual, nullptr);
+    }
     if (addedMass_ > 0) {
       const Matrix12d M = elementAddedMass(x1, x2, k, surface);
       sink.addNodeMass(a, M.block<3, 3>(0, 0));
