@@ -330,3 +330,51 @@ stages:
 
 }  // namespace
 }  // namespace pipelay
+
+namespace pipelay {
+namespace {
+
+// A state the static solve accepts as equilibrium starts a dynamic stage at rest: M a0 = -F would
+// turn its round-off residual into accelerations of the 2.6 kg nodes of 2 cm elements, and the pipe
+// would start to move (3-4 iterations per step instead of 1, displacements of micrometres).
+TEST(Dynamics, AFineMeshInStaticEquilibriumStaysAtRest) {
+  const std::string text = R"(
+sections:
+  - {name: s, outer_diameter: 0.32385, wall_thickness: 0.0175, youngs_modulus: 207.0e9,
+     poisson_ratio: 0.3, density: 7850}
+lines:
+  - {name: pipe, section: s, start: [0, 0, 0], end: [20, 0, 0], elements: 1000}
+modules: {beam: {}, gravity: {}}
+stages:
+  - name: hang
+    load_steps: 2
+    boundary_conditions: [{node: pipe.start, fix: all}, {node: pipe.end, fix: [x, y, z]}]
+  - name: rest
+    type: dynamic
+    duration: 0.5
+    time_step: 0.05
+    alpha: -0.3
+    boundary_conditions: [{node: pipe.start, fix: all}, {node: pipe.end, fix: [x, y, z]}]
+)";
+  const Scene scene = parseScene(text, "rest.yaml");
+  const Model model = buildModel(scene);
+  Timers timers;
+  StageRunner runner(scene, model, timers);
+  std::vector<Configuration> states;
+  RunOptions options;
+  options.quiet = true;
+  options.onStep = [&](const Configuration& c) { states.push_back(c); };
+  runner.run(options);
+  ASSERT_EQ(states.size(), 12u);  // 2 load steps, 10 time steps
+  const Configuration& equilibrium = states[1];
+  double moved = 0;
+  for (size_t k = 2; k < states.size(); ++k)
+    for (int n = 0; n < model.nodeCount(); ++n)
+      moved = std::max(moved, (states[k].position[n] - equilibrium.position[n]).norm());
+  EXPECT_LT(moved, 1e-9);
+  const std::vector<SolveReport>& reports = runner.solveReports();
+  for (size_t k = 2; k < reports.size(); ++k) EXPECT_LE(reports[k].iterations.size(), 1u);
+}
+
+}  // namespace
+}  // namespace pipelay

@@ -8,9 +8,9 @@ Each study runs variants of the scene (text substitutions on its YAML), each as
 `pipelay SCENE --quiet -o DIR`, and compares the lay stage's history (04_lay/history.csv) with a
 reference run of the same study:
   - time_step: 0.4, 0.2, 0.1 (the scene's), 0.05, 0.025 s; reference 0.0125 s. Compared at the
-    times the series share, every 0.4 s. (Not 0.025 s as the reference: at 0.05 and 0.025 s the
-    seabed's penalty contact, of period 2 pi sqrt(m/p) = 0.02 s, is neither resolved nor damped by
-    HHT-alpha, and the nodes on the seabed chatter: top tension -140..270 kN instead of 48..73 kN.)
+    times the series share, every 0.4 s. (This study found the seabed nodes bouncing at 0.05 and
+    0.025 s, between the 0.02 s period of the per-node penalty contact and 0.1 s, while the contact
+    force was HHT-averaged; it now acts at each step's end, see README "Contact in time steps".)
   - tolerance: the Newton tolerances (solver: relative_update_tolerance, residual_tolerance; the
     scene's, else pipelay's defaults 1e-8 and 1e-6) 100 times looser, as they are, 100 times
     tighter; reference the tightest.

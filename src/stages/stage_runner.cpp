@@ -404,8 +404,11 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   } else {
     // Start consistent with the state: prescribed DOF move as the stage prescribes from its first
     // instant (a node on the vessel with the vessel, a held one not at all: the last stage may
-    // have moved them otherwise); then M a0 = -F(x0) on the free DOF with mass (a static state in
-    // equilibrium under the same loads gives a0 = 0).
+    // have moved them otherwise); then M a0 = -F(x0) on the free DOF with mass. A state whose
+    // residual meets the solver's own convergence test is in equilibrium and starts at rest: what
+    // is left of F there is round-off and tolerance, which M^-1 would turn into accelerations the
+    // first steps cannot follow (on the 2.6 kg nodes of 2 cm elements, 50 N of round-off is
+    // 19 m/s^2: the 10^4-element J-lay cut its first steps back again and again).
     const auto constraints0 = constraintsAt(stageGoals, 0.0, t0, true);
     std::vector<std::array<bool, 6>> prescribed(model_.nodeCount());
     for (const NodalConstraint& c : constraints0) prescribed[c.node] = c.prescribed;
@@ -427,7 +430,16 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     problem_.setStep(configuration_, 1.0, constraints0, loadsAt(loads_, target, 0.0));
     step.previousForce = problem_.force(configuration_);
     const std::vector<double> f0 = allGather(step.previousForce);
-    configuration_.acceleration = problem_.accelerations(f0, prescribed);
+    double unbalanced = 0;  // |F| on the free DOF
+    for (int n = 0; n < model_.nodeCount(); ++n)
+      for (int i = 0; i < 6; ++i)
+        if (!prescribed[n][i]) unbalanced += f0[6 * n + i] * f0[6 * n + i];
+    const NonlinearProblem::ResidualScale scale = problem_.residualScale();
+    const double limit = scene_.solver.residualTolerance * std::sqrt(globalSum(scale.forceSquared)) +
+                         std::sqrt(globalSum(scale.roundOffSquared));
+    configuration_.acceleration = std::sqrt(unbalanced) <= limit
+                                      ? std::vector<Vector6d>(model_.nodeCount(), Vector6d::Zero())
+                                      : problem_.accelerations(f0, prescribed);
     for (int n = 0; n < model_.nodeCount(); ++n)
       for (int i = 0; i < 6; ++i)
         if (prescribed[n][i]) configuration_.acceleration[n][i] = prescribedAcceleration[n][i];
