@@ -40,7 +40,8 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const std::vector<std::unique_ptr<PhysicsModule>>& modules,
                              const DofMap& map, Timers& timers)
     : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
-      assembler_(map), stepEndAssembler_(map), rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
+      assembler_(map), stepEndAssembler_(map),
+      rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
   refreshElements();
 }
 

@@ -101,9 +101,8 @@ class StaticProblem : public NonlinearProblem {
   // The initial iterate of the step (owned rows): the predictor (6 per global node) with the
   // prescribed increments in place. Without a predictor, zero everywhere, prescribed DOF included:
   // Newton's first iteration from the start then solves the tangent problem, whose solution
-  // spreads a prescribed motion over the structure (a linear predictor). Putting only the
-  // prescribed values in place would strain the elements next to them by the whole increment (a
-  // 0.1 m end motion on 2 cm elements is a strain of 5), from where Newton need not converge.
+  // spreads a prescribed motion over the structure (a linear predictor, for where moving only the
+  // prescribed DOF strains the elements next to them too much: see StageRunner::runStatic).
   std::vector<double> initialIncrement(const std::vector<double>* predictor) const;
   // Why a converged state is not acceptable, from every module (empty when it is). Collective.
   std::string checkConverged(const Configuration& configuration) const;
