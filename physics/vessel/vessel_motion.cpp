@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "waves/sine_cosine.h"
+
 namespace pipelay {
 
 namespace {
@@ -439,16 +441,23 @@ VesselMotion::VesselMotion(const VesselPlacement& placement, const WaveField& wa
 }
 
 VesselDofs VesselMotion::dofs(double t) const {
+  // A phase per component and degree of freedom, their cosines and sines in one vectorised pass
+  // (libm's, one pair at a time, cost as much as a Newton iteration of the 20-element J-lay).
+  const int n = 6 * static_cast<int>(responses_.size());
+  std::vector<double> theta(n), c(n), s(n);
+  for (size_t i = 0; i < responses_.size(); ++i) {
+    const ComponentResponse& r = responses_[i];
+    for (int j = 0; j < 6; ++j) theta[6 * i + j] = r.encounterFrequency * t + r.phase0 + r.phase[j];
+  }
+  sineCosine(theta.data(), n, c.data(), s.data());
   VesselDofs out;
-  for (const ComponentResponse& r : responses_) {
+  for (size_t i = 0; i < responses_.size(); ++i) {
+    const ComponentResponse& r = responses_[i];
     const double we = r.encounterFrequency;
     for (int j = 0; j < 6; ++j) {
-      if (r.amplitude[j] == 0) continue;
-      const double phase = we * t + r.phase0 + r.phase[j];
-      const double c = std::cos(phase), s = std::sin(phase);
-      out.value[j] += r.amplitude[j] * c;
-      out.rate[j] -= r.amplitude[j] * we * s;
-      out.acceleration[j] -= r.amplitude[j] * we * we * c;
+      out.value[j] += r.amplitude[j] * c[6 * i + j];
+      out.rate[j] -= r.amplitude[j] * we * s[6 * i + j];
+      out.acceleration[j] -= r.amplitude[j] * we * we * c[6 * i + j];
     }
   }
   // The sea's ramp-in (wave_field.h) ramps the vessel's wave response too: (r xi)' = r xi' + r' xi.

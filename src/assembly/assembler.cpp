@@ -22,16 +22,29 @@ void Assembler::start(double* residual, double* jacobian,
     identityTangent_[k] = !rotationTangent || (*rotationTangent)[k] == Eigen::Matrix3d::Identity();
 }
 
-void Assembler::addBlock(int r, int k, int column, const double* tangent, int ld) {
+void Assembler::addBlock(int r, int k, const double* tangent, int ld) {
   // Block k of row r in the point CSR values: row-major, one point row every 6 n_r values.
   const BlockGraph& g = map_.graph;
   const int first = g.rowStart[r], n = g.rowStart[r + 1] - first;
   Eigen::Map<RowMajor6d, 0, Eigen::OuterStride<>> J(
       jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first), Eigen::OuterStride<>(6 * n));
-  // A contiguous copy first: Eigen vectorises the product on it, not on the strided source.
-  Matrix6d K = Eigen::Map<const Matrix6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
-  if (!identityTangent_[column]) K.rightCols<3>() = K.rightCols<3>() * (*rotationTangent_)[column];
-  J += K;
+  J += Eigen::Map<const Matrix6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
+}
+
+void Assembler::finish() {
+  if (!jacobian_ || !rotationTangent_) return;
+  const BlockGraph& g = map_.graph;
+  for (int r = 0; r < g.ownedCount(); ++r) {
+    const int first = g.rowStart[r], n = g.rowStart[r + 1] - first;
+    for (int k = first; k < first + n; ++k) {
+      const int column = g.columns[k];
+      if (identityTangent_[column]) continue;
+      Eigen::Map<RowMajor6d, 0, Eigen::OuterStride<>> J(
+          jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first), Eigen::OuterStride<>(6 * n));
+      const Eigen::Matrix<double, 6, 3> spin = J.rightCols<3>();
+      J.rightCols<3>() = spin * (*rotationTangent_)[column];
+    }
+  }
 }
 
 void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) {
@@ -44,7 +57,7 @@ void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const M
     if (!tangent || !jacobian_) continue;
     for (int j = 0; j < 2; ++j) {
       const int column = map_.overlapIndex[nodes[j]];
-      addBlock(r, map_.blockOf(r, column), column, tangent->data() + 6 * (12 * j + i), 12);
+      addBlock(r, map_.blockOf(r, column), tangent->data() + 6 * (12 * j + i), 12);
     }
   }
 }
@@ -56,7 +69,7 @@ void Assembler::addNode(int node, const Vector6d& residual, const Matrix6d* tang
   scale_.forceSquared += residual.squaredNorm();
   if (!tangent || !jacobian_) return;
   const int column = map_.overlapIndex[node];
-  addBlock(r, map_.blockOf(r, column), column, tangent->data(), 6);
+  addBlock(r, map_.blockOf(r, column), tangent->data(), 6);
 }
 
 void Assembler::addRoundOff(int node, double force) {

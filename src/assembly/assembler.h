@@ -5,9 +5,9 @@
 //
 // This runs for every element of every module at every Newton iteration, so the per-block work is
 // kept to the arithmetic: a block is found among its row's few blocks (three for a chain, inline),
-// and the T product is skipped for nodes whose T is exactly the identity (dtheta = 0: the first
-// iteration of every step). What remains is mostly memory traffic through the Jacobian values
-// (86 MB at 10^5 elements, zeroed and then updated once per module).
+// and T multiplies each block once, after all modules (skipped for nodes whose T is exactly the
+// identity: dtheta = 0, the first iteration of every step). What remains is mostly memory traffic
+// through the Jacobian values (86 MB at 10^5 elements, zeroed and then updated once per module).
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,8 +23,11 @@ class Assembler : public ContributionSink {
   explicit Assembler(const DofMap& map);
   // Zeroes the outputs and directs the following contributions into them. jacobian may be null.
   // rotationTangent: T(dtheta) per overlap node (used only with a Jacobian; null means identity;
-  // it must stay unchanged until the contributions are in).
+  // it must stay unchanged until finish()).
   void start(double* residual, double* jacobian, const std::vector<Eigen::Matrix3d>* rotationTangent);
+  // Once every contribution is in: the rotation columns of the Jacobian times T (contributions are
+  // summed with respect to spins first, so T multiplies each block once, not once per module).
+  void finish();
 
   void addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) override;
   void addNode(int node, const Vector6d& residual, const Matrix6d* tangent) override;
@@ -41,8 +44,8 @@ class Assembler : public ContributionSink {
  private:
   using RowMajor6d = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
   // Adds the 6x6 block at `tangent` (column-major, leading dimension ld) into Jacobian block k of
-  // owned row r, its rotation columns times T of overlap node `column`.
-  void addBlock(int r, int k, int column, const double* tangent, int ld);
+  // owned row r.
+  void addBlock(int r, int k, const double* tangent, int ld);
 
   const DofMap& map_;
   std::vector<char> identityTangent_;  // per overlap node: T is exactly the identity

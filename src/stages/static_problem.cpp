@@ -82,6 +82,7 @@ void StaticProblem::assembleStepEnd(const Configuration& trial, double* residual
     ScopedTimer timer(timers_, "module " + module->name());
     module->addContributions(context, stepEndAssembler_);
   }
+  stepEndAssembler_.finish();
 }
 
 std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* predictor) const {
@@ -128,8 +129,6 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
     ScopedTimer timer(timers_, "module " + module->name());
     module->addContributions(context, assembler_);
   }
-  if (massDamping_ > 0)
-    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
   // Nodal loads: the residual carries -F_ext. A follower load turns with the node,
   // F = R R_ref^-1 F0, whose derivative with respect to a spin w is -~F w; the residual's is +~F.
   for (const NodalLoad& load : loads_) {
@@ -146,6 +145,10 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
     }
     assembler_.addNode(load.node, r, load.follower ? &K : nullptr);
   }
+  assembler_.finish();
+  // Mass-proportional damping is linear in the increments (velocities from Newmark): no T.
+  if (massDamping_ > 0)
+    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
 }
 
 void StaticProblem::newmark(const Vector6d& d, const Vector6d& v0, const Vector6d& a0, Vector6d& v,
