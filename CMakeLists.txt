@@ -32,8 +32,9 @@ target_link_libraries(pipelay_core PUBLIC Eigen3::Eigen yaml-cpp HDF5::HDF5 MPI:
 # The stage drivers call the solver through its Trilinos-free header (nox_solver.h).
 target_link_libraries(pipelay_core PUBLIC pipelay_solver)
 target_compile_options(pipelay_core PRIVATE ${PIPELAY_WARNINGS})
-# The sums over wave components (sine_cosine.h: the sea's, the vessel's response) vectorise only
-# with the dynamic cost model; -O2's "very cheap" one leaves them scalar, at three times the cost.
+# The loops over wave components (sine_cosine.h, exponential.h: the sea's, the vessel's response)
+# vectorise only with the dynamic cost model; -O2's "very cheap" one leaves them scalar, at three
+# times the cost.
 set_source_files_properties(physics/waves/wave_field.cpp physics/vessel/vessel_motion.cpp
                             PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-fvect-cost-model=dynamic")
 

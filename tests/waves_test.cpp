@@ -1,7 +1,8 @@
 // Waves (formulation.md §5, physics/waves/wave_field.h): Airy kinematics against the textbook
 // expressions in deep and finite depth, the dispersion relation, the velocity field's divergence and
 // curl and its analytic gradients against finite differences, the surface treatment (stretching,
-// air), the spectra's moments, the discretised seas' variance and reproducibility, and the random
+// air), a sea as the sum of its components, the spectra's moments, the discretised seas' variance
+// and reproducibility, the fast sine, cosine and exponential against glibc, and the random
 // generator against its published reference outputs.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "waves/exponential.h"
 #include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 #include "vessel/vessel_motion.h"
@@ -72,13 +74,49 @@ TEST(Waves, FastSineCosineMatchesTheLibraryTo4e16) {
     worst = std::max(worst, std::abs(s[i] - std::sin(theta[i])));
   }
   EXPECT_LT(worst, 4e-16);
-  const double big[2] = {2 * kFastPhaseLimit, -1e9};
-  double cb[2], sb[2];
-  sineCosine(big, 2, cb, sb);
-  for (int i = 0; i < 2; ++i) {
+  // One phase beyond the limit sends the whole array to glibc.
+  const double big[5] = {0.3, 2 * kFastPhaseLimit, -1e9, -2.0, 1.0};
+  double cb[5], sb[5];
+  sineCosine(big, 5, cb, sb);
+  for (int i = 0; i < 5; ++i) {
     EXPECT_EQ(cb[i], std::cos(big[i]));
     EXPECT_EQ(sb[i], std::sin(big[i]));
   }
+  const double nan[3] = {0.5, std::numeric_limits<double>::quiet_NaN(), 1.5};
+  sineCosine(nan, 3, cb, sb);
+  EXPECT_TRUE(std::isnan(cb[1]) && std::isnan(sb[1]));
+  EXPECT_EQ(cb[2], std::cos(1.5));
+}
+
+// The depth profiles' exponential against glibc's (correctly rounded): within 1 ulp over the fast
+// path's range, where the profiles' k z of short waves at depth and the decaying e^{-k(z+2d)} of
+// finite depth lie, and glibc's own values beyond it (subnormal and zero results, overflow).
+TEST(Waves, FastExponentialMatchesTheLibraryTo1Ulp) {
+  std::vector<double> x;
+  SplitMix64 random(11);
+  for (int i = 0; i < 20000; ++i) x.push_back(-kFastExpLimit * random.uniform());
+  for (int i = 0; i < 20000; ++i) x.push_back(-60 * random.uniform());
+  for (int i = 0; i < 2000; ++i) x.push_back(kFastExpLimit * random.uniform());
+  for (int k = -1021; k <= 1021; ++k)  // near the reduction's boundaries (n + 1/2) ln 2
+    for (double off : {0.0, 1e-12, -1e-9}) x.push_back((k + 0.5) * std::log(2.0) + off);
+  for (double v : {0.0, -0.0, -1e-300, -kFastExpLimit, kFastExpLimit}) x.push_back(v);
+  std::vector<double> e(x.size());
+  exponential(x.data(), static_cast<int>(x.size()), e.data());
+  std::int64_t worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const std::int64_t ulps = static_cast<std::int64_t>(bitsOf(e[i]) - bitsOf(std::exp(x[i])));
+    worst = std::max(worst, std::abs(ulps));
+  }
+  EXPECT_LE(worst, 1);
+  EXPECT_EQ(e[x.size() - 5], 1.0);
+  const double beyond[6] = {-1.0, -709.0, -745.0, -800.0, -std::numeric_limits<double>::infinity(),
+                            710.0};
+  double eb[6];
+  exponential(beyond, 6, eb);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(eb[i], std::exp(beyond[i])) << beyond[i];
+  const double nan[2] = {-1.0, std::numeric_limits<double>::quiet_NaN()};
+  exponential(nan, 2, eb);
+  EXPECT_TRUE(std::isnan(eb[1]));
 }
 
 TEST(Waves, FiniteDepthDispersionIsSolvedTo1e12) {
@@ -155,6 +193,48 @@ TEST(Waves, FiniteDepthRegularWaveMatchesAiry) {
   }
   // No flow through the seabed.
   EXPECT_NEAR(field.velocity(Eigen::Vector3d(3, 4, surface - depth), 2.0).z(), 0.0, 1e-15);
+}
+
+// The field groups components by direction and pads each group to an even length (wave_field.h):
+// with directions repeated out of order and groups of odd length it is still the sum of its
+// components, each a field of its own, in deep and finite depth, from near the surface to the seabed.
+TEST(Waves, GroupedComponentsSumToTheSeparateFields) {
+  for (const WaterColumn& water : {deepWater(), finiteWater(35.0, 1.5)}) {
+    std::vector<WaveComponent> c;
+    const double directions[7] = {0.8, -2.1, 0.8, 3.0, -2.1, 0.8, 1.9};
+    for (int i = 0; i < 7; ++i)
+      c.push_back(makeComponent(0.2 + 0.1 * i, 0.4 + 0.15 * i, directions[i], 0.9 * i, water));
+    const WaveField sea(water, c);
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(7, -3, water.surfaceLevel - 4),
+                                     Eigen::Vector3d(-25, 40, water.surfaceLevel - 33),
+                                     Eigen::Vector3d(2, 1, water.surfaceLevel - 0.01)}) {
+      double t = 13.7;  // then on to a crest over p
+      while (sea.elevation(p.x(), p.y(), t) < 0.2) t += 0.05;
+      WaveKinematics sum;
+      SurfacePoint surface;
+      surface.height = water.surfaceLevel;
+      for (const WaveComponent& one : c) {
+        const WaveField alone(water, {one});
+        const SurfacePoint s = alone.surface(p.x(), p.y(), t);
+        surface.height += s.height - water.surfaceLevel;
+        surface.slope += s.slope;
+        const WaveKinematics k = alone.kinematics(p, t, true);
+        sum.velocity += k.velocity;
+        sum.acceleration += k.acceleration;
+        sum.velocityGradient += k.velocityGradient;
+        sum.accelerationGradient += k.accelerationGradient;
+      }
+      const SurfacePoint s = sea.surface(p.x(), p.y(), t);
+      EXPECT_NEAR(s.height, surface.height, 1e-14);
+      EXPECT_LT((s.slope - surface.slope).norm(), 1e-15);
+      ASSERT_LT(p.z(), s.height);
+      const WaveKinematics k = sea.kinematics(p, t, true);
+      EXPECT_LT((k.velocity - sum.velocity).norm(), 1e-14);
+      EXPECT_LT((k.acceleration - sum.acceleration).norm(), 1e-14);
+      EXPECT_LT((k.velocityGradient - sum.velocityGradient).norm(), 1e-14);
+      EXPECT_LT((k.accelerationGradient - sum.accelerationGradient).norm(), 1e-14);
+    }
+  }
 }
 
 TEST(Waves, KinematicSurfaceConditionHolds) {
@@ -395,6 +475,9 @@ TEST(Waves, ComponentsRoundTripThroughPlainArrays) {
   EXPECT_THROW(unpackComponents(std::vector<double>(7, 1.0)), std::invalid_argument);
   const std::vector<WaveComponent> still{WaveComponent{1, 0, 0, 0, 0}};
   EXPECT_THROW(WaveField(deepWater(), still), std::invalid_argument);
+  const std::vector<WaveComponent> lost{
+      WaveComponent{1, 1, 0.1, std::numeric_limits<double>::quiet_NaN(), 0}};
+  EXPECT_THROW(WaveField(deepWater(), lost), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
+#include "waves/exponential.h"
 #include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 
@@ -14,23 +16,19 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The depth profiles C(z) (horizontal motion) and S(z) (vertical) of a component at height z above
-// the still-water level, already clamped to [-d, 0]; see the header.
-struct DepthProfile {
-  double c, s;
-};
+// Two doubles, one SSE2 register: the sums over components take two at a time (GCC and Clang
+// vector extensions; the compiler does not vectorise a floating-point sum by itself, as that
+// reorders its additions). may_alias: the arrays are written as doubles.
+using Pair = double __attribute__((vector_size(16), __may_alias__));
 
-DepthProfile depthProfile(double k, double z, const WaterColumn& water) {
-  if (water.deep()) {
-    const double e = std::exp(k * z);
-    return {e, e};
-  }
-  // cosh(k(z+d))/sinh(kd) written with decaying exponentials only: no overflow for large kd, and
-  // -expm1 keeps the denominator accurate for small kd (shallow water).
-  const double e1 = std::exp(k * z), e2 = std::exp(-k * (z + 2 * water.depth));
-  const double den = -std::expm1(-2 * k * water.depth);
-  return {(e1 + e2) / den, (e1 - e2) / den};
-}
+// The two doubles from index i (even) of an array: aligned, as operator new aligns the arrays to
+// 16 bytes (checked here) and runs begin at even indices, so the products read them straight from
+// memory.
+static_assert(__STDCPP_DEFAULT_NEW_ALIGNMENT__ >= alignof(Pair));
+Pair pairAt(const double* v, int i) { return *reinterpret_cast<const Pair*>(v + i); }
+Pair pairAt(const std::vector<double>& v, int i) { return pairAt(v.data(), i); }
+
+double total(Pair p) { return p[0] + p[1]; }
 
 // Composite Simpson's rule with n (even) intervals.
 template <class F>
@@ -177,15 +175,49 @@ std::vector<WaveComponent> discretiseSpectrum(const WaveSpectrum& spectrum,
 
 // --- the field -----------------------------------------------------------------------------------
 
+void WaveField::ComponentArrays::append(const WaveComponent& c, double amplitude,
+                                        const WaterColumn& water) {
+  omega.push_back(c.frequency);
+  k.push_back(c.waveNumber);
+  eps.push_back(c.phase);
+  a.push_back(amplitude);
+  ak.push_back(amplitude * c.waveNumber);
+  const double w = amplitude * c.frequency;
+  aw.push_back(w);
+  aw2.push_back(w * c.frequency);
+  awk.push_back(w * c.waveNumber);
+  aw2k.push_back(w * c.frequency * c.waveNumber);
+  // -expm1 keeps the denominator accurate for small kd (shallow water).
+  depthScale.push_back(water.deep() ? 1.0 : -std::expm1(-2 * c.waveNumber * water.depth));
+}
+
 WaveField::WaveField(const WaterColumn& water, std::vector<WaveComponent> components)
     : water_(water), components_(std::move(components)) {
   if (!(water_.depth > 0)) throw std::invalid_argument("waves: water depth must be positive");
-  for (const WaveComponent& c : components_)
-    heading_.emplace_back(std::cos(c.direction), std::sin(c.direction));
   for (const WaveComponent& c : components_) {
     if (!(c.frequency > 0) || !(c.waveNumber > 0)) {
       throw std::invalid_argument("waves: every component needs a positive frequency and wave number");
     }
+    if (!std::isfinite(c.direction))
+      throw std::invalid_argument("waves: every component needs a finite direction");
+  }
+  // Runs of equal direction (see the header), each in the given order.
+  std::vector<int> order(components_.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [this](int i, int j) {
+    return components_[i].direction < components_[j].direction;
+  });
+  for (std::size_t first = 0, next = 0; first < order.size(); first = next) {
+    const double direction = components_[order[first]].direction;
+    Run run{arrays_.size(), 0, std::cos(direction), std::sin(direction)};
+    for (next = first; next < order.size(); ++next) {
+      const WaveComponent& c = components_[order[next]];
+      if (c.direction != direction) break;
+      arrays_.append(c, c.amplitude, water_);
+    }
+    if ((next - first) % 2) arrays_.append(components_[order[next - 1]], 0.0, water_);  // padding
+    run.end = arrays_.size();
+    runs_.push_back(run);
   }
 }
 
@@ -207,26 +239,33 @@ RampFactor seaRamp(double duration, double t) {
   return {0.5 * (1 - std::cos(w * t)), 0.5 * w * std::sin(w * t), 0.5 * w * w * std::cos(w * t)};
 }
 
-void WaveField::phases(double x, double y, double t, Phases& out) const {
-  const int n = static_cast<int>(components_.size());
-  out.theta.resize(n);
-  out.cos.resize(n);
-  out.sin.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const WaveComponent& c = components_[i];
-    out.theta[i] =
-        c.frequency * t - c.waveNumber * (x * heading_[i].x() + y * heading_[i].y()) + c.phase;
-  }
-  sineCosine(out.theta.data(), n, out.cos.data(), out.sin.data());
+WaveField::Scratch& WaveField::scratch() const {
+  thread_local Scratch w;
+  const std::size_t n = arrays_.size();
+  for (std::vector<double>* v : {&w.theta, &w.cos, &w.sin, &w.exponent, &w.c, &w.s}) v->resize(n);
+  return w;
 }
 
-SurfacePoint WaveField::surfaceFrom(const Phases& p, double t) const {
+void WaveField::phases(double x, double y, double t, Scratch& w) const {
+  for (const Run& run : runs_) {
+    const double xbar = x * run.cosMu + y * run.sinMu;
+    for (int i = run.begin; i < run.end; ++i)
+      w.theta[i] = arrays_.omega[i] * t - arrays_.k[i] * xbar + arrays_.eps[i];
+  }
+  sineCosine(w.theta.data(), arrays_.size(), w.cos.data(), w.sin.data());
+}
+
+SurfacePoint WaveField::surfaceFrom(const Scratch& w, double t) const {
   SurfacePoint out;
-  for (size_t i = 0; i < components_.size(); ++i) {
-    const WaveComponent& c = components_[i];
-    out.height += c.amplitude * p.cos[i];
-    // d(theta)/dx = -k cos(mu), so d(a cos theta)/dx = a k cos(mu) sin(theta).
-    out.slope += (c.amplitude * c.waveNumber * p.sin[i]) * heading_[i];
+  for (const Run& run : runs_) {
+    Pair height{}, slope{};
+    for (int i = run.begin; i < run.end; i += 2) {
+      height += pairAt(arrays_.a, i) * pairAt(w.cos, i);
+      // d(theta)/dx = -k cos(mu), so d(a cos theta)/dx = a k cos(mu) sin(theta).
+      slope += pairAt(arrays_.ak, i) * pairAt(w.sin, i);
+    }
+    out.height += total(height);
+    out.slope += total(slope) * Eigen::Vector2d(run.cosMu, run.sinMu);
   }
   const double r = seaRamp(ramp_, t).value;
   out.height = water_.surfaceLevel + r * out.height;
@@ -235,9 +274,9 @@ SurfacePoint WaveField::surfaceFrom(const Phases& p, double t) const {
 }
 
 double WaveField::elevation(double x, double y, double t) const {
-  Phases p;
-  phases(x, y, t, p);
-  return surfaceFrom(p, t).height - water_.surfaceLevel;
+  Scratch& w = scratch();
+  phases(x, y, t, w);
+  return surfaceFrom(w, t).height - water_.surfaceLevel;
 }
 
 double WaveField::surfaceHeight(double x, double y, double t) const {
@@ -245,30 +284,46 @@ double WaveField::surfaceHeight(double x, double y, double t) const {
 }
 
 SurfacePoint WaveField::surface(double x, double y, double t) const {
-  Phases p;
-  phases(x, y, t, p);
-  return surfaceFrom(p, t);
+  Scratch& w = scratch();
+  phases(x, y, t, w);
+  return surfaceFrom(w, t);
 }
 
 WaveKinematics WaveField::kinematics(const Eigen::Vector3d& point, double t, bool gradients) const {
   if (components_.empty()) return {};
-  Phases p;
-  phases(point.x(), point.y(), t, p);
+  Scratch& w = scratch();
+  phases(point.x(), point.y(), t, w);
   // Air above the instantaneous surface (see the header).
-  if (point.z() > water_.surfaceLevel && point.z() > surfaceFrom(p, t).height) return {};
-  return kinematicsFrom(point.z(), p, t, gradients);
+  if (point.z() > water_.surfaceLevel && point.z() > surfaceFrom(w, t).height) return {};
+  return kinematicsFrom(point.z(), w, t, gradients);
 }
 
 WaveKinematics WaveField::kinematicsBelowSurface(const Eigen::Vector3d& point, double t,
                                                  SurfacePoint& surface) const {
-  Phases p;
-  phases(point.x(), point.y(), t, p);
-  surface = surfaceFrom(p, t);
+  Scratch& w = scratch();
+  phases(point.x(), point.y(), t, w);
+  surface = surfaceFrom(w, t);
   if (components_.empty()) return {};
-  return kinematicsFrom(std::min(point.z(), surface.height - 1e-9), p, t, true);
+  return kinematicsFrom(std::min(point.z(), surface.height - 1e-9), w, t, true);
 }
 
-WaveKinematics WaveField::kinematicsFrom(double height, const Phases& phase, double t,
+void WaveField::depthProfiles(double z, Scratch& w) const {
+  const int n = arrays_.size();
+  for (int i = 0; i < n; ++i) w.exponent[i] = arrays_.k[i] * z;
+  exponential(w.exponent.data(), n, w.c.data());
+  if (water_.deep()) return;
+  // cosh(k(z+d))/sinh(kd) = (e^{kz} + e^{-k(z+2d)}) / (1 - e^{-2kd}): decaying exponentials
+  // only, no overflow for large kd (see the header).
+  for (int i = 0; i < n; ++i) w.exponent[i] = -arrays_.k[i] * (z + 2 * water_.depth);
+  exponential(w.exponent.data(), n, w.s.data());
+  for (int i = 0; i < n; ++i) {
+    const double e1 = w.c[i], e2 = w.s[i];
+    w.c[i] = (e1 + e2) / arrays_.depthScale[i];
+    w.s[i] = (e1 - e2) / arrays_.depthScale[i];
+  }
+}
+
+WaveKinematics WaveField::kinematicsFrom(double height, Scratch& w, double t,
                                          bool gradients) const {
   WaveKinematics out;
   double z = height - water_.surfaceLevel;
@@ -283,44 +338,53 @@ WaveKinematics WaveField::kinematicsFrom(double height, const Phases& phase, dou
     clamped = true;
   }
   const double zSlope = clamped ? 0.0 : 1.0;  // the profiles do not change with z where clamped
+  depthProfiles(z, w);
+  const double* profileS = water_.deep() ? w.c.data() : w.s.data();
   // Sums over the components, as scalars (per component, d = (cos mu, sin mu, 0) the heading):
   //   velocity     u_h = sum aw C cos(theta) d,         u_z = -sum aw S sin(theta)
   //   acceleration a_h = -sum aw^2 C sin(theta) d,     a_z = -sum aw^2 S cos(theta)
   // and the gradients, from d(theta)/dx_j = -k d_j horizontally, dC/dz = k S, dS/dz = k C:
   //   G = sum P d d^T + Q (z d^T + zSlope d z^T) - zSlope (sum P) z z^T,
   // P = aw k C sin(theta), Q = aw k S cos(theta) for the velocity (aw^2 k C cos(theta) and
-  // -aw^2 k S sin(theta) for the acceleration).
+  // -aw^2 k S sin(theta) for the acceleration). Within a run d is one vector, so each run sums the
+  // eight scalar factors (U, W, A, B, and P and Q of both) and multiplies by its heading after.
   double ux = 0, uy = 0, uz = 0, ax = 0, ay = 0, az = 0;
   double pu[3] = {0, 0, 0}, qu[2] = {0, 0}, pa[3] = {0, 0, 0}, qa[2] = {0, 0};  // xx xy yy, x y
   double puSum = 0, paSum = 0;
-  for (size_t i = 0; i < components_.size(); ++i) {
-    const WaveComponent& c = components_[i];
-    const double ct = phase.cos[i], st = phase.sin[i];
-    const DepthProfile p = depthProfile(c.waveNumber, z, water_);
-    const double aw = c.amplitude * c.frequency, aw2 = aw * c.frequency, k = c.waveNumber;
-    const double dx = heading_[i].x(), dy = heading_[i].y();
-    const double uh = aw * p.c * ct, ah = -aw2 * p.c * st;
-    ux += uh * dx;
-    uy += uh * dy;
-    uz -= aw * p.s * st;
-    ax += ah * dx;
-    ay += ah * dy;
-    az -= aw2 * p.s * ct;
-    if (!gradients) continue;
-    const double Pu = aw * k * p.c * st, Qu = aw * k * p.s * ct;
-    const double Pa = aw2 * k * p.c * ct, Qa = -aw2 * k * p.s * st;
-    pu[0] += Pu * dx * dx;
-    pu[1] += Pu * dx * dy;
-    pu[2] += Pu * dy * dy;
-    puSum += Pu;
-    qu[0] += Qu * dx;
-    qu[1] += Qu * dy;
-    pa[0] += Pa * dx * dx;
-    pa[1] += Pa * dx * dy;
-    pa[2] += Pa * dy * dy;
-    paSum += Pa;
-    qa[0] += Qa * dx;
-    qa[1] += Qa * dy;
+  for (const Run& run : runs_) {
+    Pair U{}, W{}, A{}, B{}, Pu{}, Qu{}, Pa{}, Qa{};
+    for (int i = run.begin; i < run.end; i += 2) {
+      const Pair c = pairAt(w.c, i), s = pairAt(profileS, i);
+      const Pair cosTheta = pairAt(w.cos, i), sinTheta = pairAt(w.sin, i);
+      const Pair cCos = c * cosTheta, cSin = c * sinTheta, sCos = s * cosTheta, sSin = s * sinTheta;
+      U += pairAt(arrays_.aw, i) * cCos;
+      W += pairAt(arrays_.aw, i) * sSin;
+      A += pairAt(arrays_.aw2, i) * cSin;
+      B += pairAt(arrays_.aw2, i) * sCos;
+      Pu += pairAt(arrays_.awk, i) * cSin;
+      Qu += pairAt(arrays_.awk, i) * sCos;
+      Pa += pairAt(arrays_.aw2k, i) * cCos;
+      Qa -= pairAt(arrays_.aw2k, i) * sSin;
+    }
+    const double dx = run.cosMu, dy = run.sinMu;
+    ux += total(U) * dx;
+    uy += total(U) * dy;
+    uz -= total(W);
+    ax -= total(A) * dx;
+    ay -= total(A) * dy;
+    az -= total(B);
+    pu[0] += total(Pu) * dx * dx;
+    pu[1] += total(Pu) * dx * dy;
+    pu[2] += total(Pu) * dy * dy;
+    puSum += total(Pu);
+    qu[0] += total(Qu) * dx;
+    qu[1] += total(Qu) * dy;
+    pa[0] += total(Pa) * dx * dx;
+    pa[1] += total(Pa) * dx * dy;
+    pa[2] += total(Pa) * dy * dy;
+    paSum += total(Pa);
+    qa[0] += total(Qa) * dx;
+    qa[1] += total(Qa) * dy;
   }
   out.velocity = {ux, uy, uz};
   out.acceleration = {ax, ay, az};

@@ -172,7 +172,7 @@ class WaveField {
   // The surface's height and slope at (x, y), time t.
   SurfacePoint surface(double x, double y, double t) const;
   // Velocity and local acceleration at a global point (z global: the still-water level is
-  // water().surfaceLevel); gradients only when asked (they cost as much again).
+  // water().surfaceLevel); gradients only when asked.
   WaveKinematics kinematics(const Eigen::Vector3d& point, double t, bool gradients = false) const;
   // The water's motion (with gradients) just below the surface when the point is above it (its z
   // brought to the surface; hydrodynamics' choice for nodes in air), and the surface over the
@@ -202,17 +202,45 @@ class WaveField {
   bool calm() const { return components_.empty(); }
 
  private:
-  // cos and sin of each component's phase theta_i at a horizontal position and time.
-  struct Phases {
-    std::vector<double> theta, cos, sin;
+  // The sums over the components are the cost of every evaluation (one per node and element per
+  // time step), so the field keeps what they need per component as contiguous arrays of
+  // constants, and the sums run two components at a time (SSE2 vectors). Components travelling the
+  // same way sit next to each other, in runs: a run's heading (cos mu, sin mu) factors out of its
+  // sums, which leaves eight of them for the kinematics instead of 18 and two for the surface
+  // instead of three (a long-crested sea is one run).
+  // Each run is padded to an even length with a zero-amplitude copy of its last component, which
+  // adds exact zeros to every sum and spares the loops a remainder.
+  struct Run {
+    int begin = 0, end = 0;  // [begin, end) in the arrays below
+    double cosMu = 1, sinMu = 0;
   };
-  void phases(double x, double y, double t, Phases& out) const;
-  SurfacePoint surfaceFrom(const Phases& phases, double t) const;
-  WaveKinematics kinematicsFrom(double z, const Phases& phases, double t, bool gradients) const;
+  struct ComponentArrays {
+    std::vector<double> omega, k, eps;       // the phase theta = w t - k xbar + eps
+    std::vector<double> a, ak;               // surface height and slope
+    std::vector<double> aw, aw2, awk, aw2k;  // velocity, acceleration and their gradients
+    std::vector<double> depthScale;          // finite depth: 1 - e^{-2kd} (see depthProfiles)
+    // c's constants with the given amplitude: c's own, or 0 for a run's padding.
+    void append(const WaveComponent& c, double amplitude, const WaterColumn& water);
+    int size() const { return static_cast<int>(omega.size()); }
+  };
+  // Per-component values at one point and time, in the arrays' order: the phases with their cos
+  // and sin, the exponents of the depth profiles and the profiles C(z), S(z).
+  struct Scratch {
+    std::vector<double> theta, cos, sin, exponent, c, s;
+  };
+  // One Scratch per thread, sized for this field: no allocation per evaluation, and const
+  // evaluations stay safe to run in parallel.
+  Scratch& scratch() const;
+  void phases(double x, double y, double t, Scratch& w) const;
+  SurfacePoint surfaceFrom(const Scratch& w, double t) const;
+  // Fills w.c and w.s with C(z) and S(z); in deep water C = S and only w.c is written.
+  void depthProfiles(double z, Scratch& w) const;
+  WaveKinematics kinematicsFrom(double z, Scratch& w, double t, bool gradients) const;
 
   WaterColumn water_;
-  std::vector<WaveComponent> components_;
-  std::vector<Eigen::Vector2d> heading_;  // (cos mu_i, sin mu_i)
+  std::vector<WaveComponent> components_;  // as given (checkpoints, vessel RAOs)
+  std::vector<Run> runs_;
+  ComponentArrays arrays_;
   double ramp_ = 0;  // s; 0: no ramp
   bool linearisedPerStep_ = true;
 };
