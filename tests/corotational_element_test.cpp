@@ -115,10 +115,11 @@ Eigen::Vector3d randomRotationVector(std::mt19937& rng, double maxAngle) {
 }
 
 // States for the fast-vs-oracle comparison: an element frame at an arbitrary large rotation, end
-// rotations up to 0.5 rad from it about random axes (bending and twist), the chord stretched or
-// shortened by up to 2 % and tilted by up to 0.1 rad, at a random place; each quaternion's sign
-// drawn at random, so that q1 . q2 < 0 (the mean rotation's sign flip) occurs about half the time.
-ElementNodes randomLargeRotationState(std::mt19937& rng, double L0) {
+// rotations up to maxEndRotation (0.5 rad) from it about random axes (bending and twist), the
+// chord stretched or shortened by up to 2 % and tilted by up to 0.1 rad, at a random place; each
+// quaternion's sign drawn at random, so that q1 . q2 < 0 (the mean rotation's sign flip) occurs
+// about half the time.
+ElementNodes randomLargeRotationState(std::mt19937& rng, double L0, double maxEndRotation = 0.5) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::bernoulli_distribution flip(0.5);
   const Eigen::Quaterniond frame = randomRotation(rng);
@@ -127,8 +128,8 @@ ElementNodes randomLargeRotationState(std::mt19937& rng, double L0) {
   const Eigen::Vector3d localChord =
       rotationMatrix(randomRotationVector(rng, 0.1)) * Eigen::Vector3d(L0 * (1 + 0.02 * unit(rng)), 0, 0);
   s.x2 = s.x1 + frame * localChord;
-  s.q1 = frame * rotationQuaternion(randomRotationVector(rng, 0.5));
-  s.q2 = frame * rotationQuaternion(randomRotationVector(rng, 0.5));
+  s.q1 = frame * rotationQuaternion(randomRotationVector(rng, maxEndRotation));
+  s.q2 = frame * rotationQuaternion(randomRotationVector(rng, maxEndRotation));
   if (flip(rng)) s.q1.coeffs() *= -1;
   if (flip(rng)) s.q2.coeffs() *= -1;
   return s;
@@ -174,6 +175,25 @@ TEST(CorotationalElement, FastMatchesReferenceAtLargeRotations) {
   char worstText[32];
   std::snprintf(worstText, sizeof worstText, "%.3e", worst);
   RecordProperty("worst_relative_tangent_difference", worstText);
+}
+
+TEST(CorotationalElement, FastMatchesReferenceAtLargeRelativeNodeRotations) {
+  // End rotations up to 1.3 rad: the two triads up to 2.6 rad apart, so the mean rotation's spin
+  // map G = [(I + ~w)/2, (I - ~w)/2] has |w| = tan(theta/4) up to 0.8 and its second-order part
+  // weighs in, with local rotations still short of the 90 degree limit.
+  std::mt19937 rng(31);
+  const double L0 = 3.0;
+  double largestW = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const ElementNodes s = randomLargeRotationState(rng, L0, 1.3);
+    const double halfRelative = std::acos(std::min(1.0, std::abs(s.q1.dot(s.q2))));
+    largestW = std::max(largestW, std::tan(0.5 * halfRelative));
+    const auto fast = evaluateCorotationalElement(s, L0, kPipe, true);
+    const auto oracle = evaluateCorotationalElementReference(s, L0, kPipe, true);
+    expectSameResidual(fast, oracle, trial);
+    EXPECT_LT(relativeDifference(fast.tangent, oracle.tangent), 1e-10) << "trial " << trial;
+  }
+  EXPECT_GT(largestW, 0.5);
 }
 
 TEST(CorotationalElement, FastMatchesReferenceWithoutTangent) {

@@ -6,93 +6,122 @@
 // normalised quaternion sum as mean rotation, Crisfield's e2, e3), the same local DOF (arcsines of
 // (3)), the same strain energy 1/2 d_l^T K_l d_l. Only the way its first and second derivatives are
 // obtained differs: the oracle carries a 9x9 Hessian through every one of a few hundred arithmetic
-// operations; here the derivatives are assembled from a handful of closed-form pieces, about 25
-// times faster (1.2 us against 31 us with the tangent; tools/benchmarks/element_benchmark.cpp).
+// operations; here the derivatives are assembled from a handful of closed-form pieces, about 50
+// times faster (0.65 us against 32 us with the tangent; tools/benchmarks/element_benchmark.cpp).
 //
 // Variables. The energy depends on the nodes through nine numbers a = [c, alpha, beta]: the change
 // c of the chord x2 - x1 and the spins alpha, beta of the two triads (T <- exp(~alpha) T,
 // U <- exp(~beta) U). A rigid translation costs nothing. Every derivative below is taken at a = 0.
 //
 // Structure of the derivatives. The rotational local DOF are d_k = asin(s_k / 2), where each
-// twice-sine s_k is a sum of two dot products e_i . t_j (node 1) or e_i . u_j (node 2). The nodal
-// axes t_j, u_j depend on their own node's spin only, and trivially (exp(~alpha) t_j); the element
-// frame e_i depends on everything, but through three simple pieces: the chord direction e1 (chord
-// only), the mean rotation R = [r1 r2 r3] (spins only) and Crisfield's correction
-// e_i = r_i - 1/2 (r_i . e1)(e1 + r1) for i = 2, 3. With f = K_l d_l the local forces,
+// twice-sine s_k is a sum of two dot products e_i . t_j (node 1) or e_i . u_j (node 2). With
+// f = K_l d_l the local forces,
 //   gradient  g = S^T (d' f)
 //   Hessian   H = S^T (D K_l D + diag(f d'')) S + sum_k (f_k d'_k) d2 s_k + f_axial d2 L
-// where S (7x9) stacks the gradients of the s_k and of L, d', d'' are the derivatives of
-// asin(s/2) and D = diag(d'). The first term is a product of first derivatives only. The second
-// term never needs the Hessian of an individual s_k: it is the Hessian of the single scalar
+// where S stacks the gradients of the s_k and of L, d', d'' are the derivatives of asin(s/2) and
+// D = diag(d'). The first term is a product of first derivatives only. The second term never needs
+// the Hessian of an individual s_k: it is the Hessian of the single scalar
 // Phi = sum_k lambda_k s_k, lambda = d' f frozen, which is sum_i e_i . p_i with p_i a fixed
-// combination of the nodal axes (weightedAxes). Its Hessian follows the product rule
+// combination of the nodal axes (weightedAxes). Its gradient is the internal force; its Hessian
+// follows the product rule
 //   d2(e . p) = <e''; p> + e'^T p' + p'^T e' + <p''; e>
 // in which <x''; y> = sum_c y_c d2 x_c (the "curvature of x weighted by y") is linear in the weight
 // y. So the weights of all six dot products are collected per vector first, and each of the
 // three curvatures (of e1, of R, of the nodal axes) is evaluated once, in closed form.
+//
+// Frame variables. The element frame is made of the chord direction e1 and the mean rotation
+// R = [r1 r2 r3] (Crisfield's e_i = r_i - 1/2 kappa_i n for i = 2, 3, kappa_i = r_i . e1,
+// n = e1 + r1), and to first order these change through two 3-vectors only: de1 = A dc with
+// A = (I - e1 e1^T) / L, and the mean rotation's spin dgamma = G [dalpha; dbeta] with
+// G = [(I + ~w)/2, (I - ~w)/2] (setMeanRotation). The nodal axes turn with dalpha and dbeta
+// directly. So every first derivative is kept as the 3-vectors it takes dot products with in the
+// twelve frame variables v = [de1, dgamma, dalpha, dbeta], every product of first derivatives and
+// every part of Phi'' that is bilinear in them is collected in a 12x12 matrix over v
+// (FrameHessian), and the chain rule through A and G is applied once, to the sums (chainRule).
+// What is left are the second derivatives of e1 and gamma themselves (addChordTerms,
+// addMeanRotationSecondOrder), added over a directly.
+//
+// Cost. At -O2 Eigen neither unrolls nor inlines a 3x3 matrix product; every product below has a
+// factor ~w, A or a diagonal, or is a sum of outer products, and is written column by column
+// (crossColumns, timesTransposed, ...) as cross products, dot products and axpys.
 #include "beam/corotational_element.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "model/configuration.h"
-
 namespace pipelay {
 
 namespace {
 
-// Offsets of the variable blocks in a = [c, alpha, beta].
-constexpr int kChord = 0, kAlpha = 3, kBeta = 6;
-
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
 using Vector9d = Eigen::Matrix<double, 9, 1>;
-using Matrix9d = Eigen::Matrix<double, 9, 9>;
-using Matrix39 = Eigen::Matrix<double, 3, 9>;  // derivative of a 3-vector w.r.t. a
-using Matrix36 = Eigen::Matrix<double, 3, 6>;  // derivative of a 3-vector w.r.t. (alpha, beta)
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Matrix79 = Eigen::Matrix<double, 7, 9>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Matrix63 = Eigen::Matrix<double, 6, 3>;
 
-Eigen::Matrix3d symmetricPart(const Eigen::Matrix3d& m) { return 0.5 * (m + m.transpose()); }
+// m += ~v, the cross-product matrix (~v x = v x x), into any 3x3 matrix or block.
+template <typename Block>
+inline void addCrossMatrix(const Vector3d& v, Block&& m) {
+  m(0, 1) -= v.z();
+  m(0, 2) += v.y();
+  m(1, 0) += v.z();
+  m(1, 2) -= v.x();
+  m(2, 0) -= v.y();
+  m(2, 1) += v.x();
+}
 
-// The element's configuration at a = 0 and the first derivatives of its frame. Arrays count from
-// 0 where the formulas count from 1: E.col(0) is e1, R.col(1) is r2, de[2] is de3/da.
+// ~w X: w crossed into every column of X.
+inline Matrix3d crossColumns(const Vector3d& w, const Matrix3d& X) {
+  Matrix3d r;
+  for (int j = 0; j < 3; ++j) r.col(j) = w.cross(X.col(j));
+  return r;
+}
+
+// X ~w: every row of X crossed with w.
+inline Matrix3d crossRows(const Matrix3d& X, const Vector3d& w) {
+  Matrix3d r;
+  for (int i = 0; i < 3; ++i) r.row(i) = X.row(i).cross(w.transpose());
+  return r;
+}
+
+// L R^T = sum_k L_k R_k^T over the columns of an m x n and a 3 x n matrix.
+template <typename Left, typename Right>
+inline Eigen::Matrix<double, Left::RowsAtCompileTime, 3> timesTransposed(const Left& L,
+                                                                         const Right& R) {
+  Eigen::Matrix<double, Left::RowsAtCompileTime, 3> r;
+  for (int j = 0; j < 3; ++j) r.col(j).noalias() = L * R.row(j).transpose();
+  return r;
+}
+
+// The element's configuration at a = 0. Arrays count from 0 where the formulas count from 1:
+// E.col(0) is e1, R.col(1) is r2, kappa[2] is kappa_3.
 struct Geometry {
-  Eigen::Matrix3d T, U;  // nodal triads [t1 t2 t3], [u1 u2 u3]
-  Eigen::Matrix3d R;     // mean rotation [r1 r2 r3]
-  // Mean rotation's spin gamma as a function of (alpha, beta): dgamma = G [dalpha; dbeta]. w is
-  // tan(theta/4) n for the relative rotation theta n from T to U; it also fixes gamma's second
-  // derivatives (meanRotationCurvature).
-  Eigen::Vector3d w;
-  Matrix36 G;
-  Matrix36 dr[3];  // dr_i/d(alpha, beta) = -~r_i G
+  Matrix3d T, U;  // nodal triads [t1 t2 t3], [u1 u2 u3]
+  Matrix3d R;     // mean rotation [r1 r2 r3]
+  Vector3d w;     // tan(theta/4) n for the relative rotation theta n from T to U (G above)
   double length = 0, lengthSquared = 0;
-  Eigen::Matrix3d A;           // de1/dc = (I - e1 e1^T) / L, also d2 L/dc2
-  Eigen::Matrix3d E;           // element frame [e1 e2 e3]
-  Eigen::Vector3d n;           // e1 + r1, the direction of Crisfield's correction
+  Matrix3d E;                   // element frame [e1 e2 e3]
+  Vector3d n;                   // e1 + r1, the direction of Crisfield's correction
   double kappa[3] = {0, 0, 0};  // [1], [2]: r2 . e1, r3 . e1, the size of the correction
-  Vector9d dKappa[3];           // [1], [2]: their gradients
-  Matrix39 de[3];               // de_i/da
+  Vector3d kappaOnGamma[3];     // [1], [2]: r_i x e1, kappa_i's gradient on dgamma (on de1: r_i)
 };
 
 // Crisfield's mean rotation as the oracle takes it, the normalised sum of the nodal quaternions
-// (q2 on q1's side), with the derivatives of its spin. Seen from the mean, the nodes sit at h* and
-// h, h = [c, v] the half relative rotation (h h = q2 q1*); spun, they become exp(alpha) h* and
+// (q2 on q1's side), and the w of its spin. Seen from the mean, the nodes sit at h* and h,
+// h = [c, v] the half relative rotation (h h = q2 q1*); spun, they become exp(alpha) h* and
 // exp(beta) h, and expanding their normalised sum exp(gamma) to second order gives, with
 // sigma = alpha + beta, delta = beta - alpha and w = v / c,
 //   gamma = sigma/2 + 1/2 delta x w
 //           - (delta.sigma) w/8 + (delta.w) sigma/8 + (delta.w)(delta x w)/8 + O(|a|^3).
-// The first line is G; the second is used by meanRotationCurvature.
+// The first line is G; the second is used by addMeanRotationSecondOrder.
 void setMeanRotation(const Eigen::Quaterniond& q1, const Eigen::Quaterniond& q2, Geometry& g) {
   const Eigen::Vector4d sum = q1.coeffs() + q2.coeffs();
   g.R = Eigen::Quaterniond(sum / sum.norm()).toRotationMatrix();
   // q2 q1* = [cos(theta/2), sin(theta/2) n], with cos(theta/2) = q1 . q2 >= 0.
   const Eigen::Quaterniond relative = q2 * q1.conjugate();
   g.w = relative.vec() / (1.0 + relative.w());
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity(), W = skew(g.w);
-  g.G << 0.5 * (I + W), 0.5 * (I - W);
-  for (int i = 0; i < 3; ++i) g.dr[i] = -skew(g.R.col(i)) * g.G;
 }
 
-// Chord, frame and the frame's first derivatives.
 Geometry elementGeometry(const ElementNodes& nodes) {
   Geometry g;
   g.T = nodes.q1.toRotationMatrix();
@@ -102,28 +131,97 @@ Geometry elementGeometry(const ElementNodes& nodes) {
       nodes.q1.dot(nodes.q2) < 0 ? Eigen::Quaterniond(-nodes.q2.coeffs()) : nodes.q2;
   setMeanRotation(nodes.q1, q2, g);
 
-  const Eigen::Vector3d chord = nodes.x2 - nodes.x1;
+  const Vector3d chord = nodes.x2 - nodes.x1;
   g.lengthSquared = chord.squaredNorm();
   g.length = std::sqrt(g.lengthSquared);
-  const Eigen::Vector3d e1 = chord / g.length;
-  g.A = (Eigen::Matrix3d::Identity() - e1 * e1.transpose()) / g.length;
+  const Vector3d e1 = chord / g.length;
   g.n = e1 + g.R.col(0);
   g.E.col(0) = e1;
-  g.de[0].setZero();
-  g.de[0].block<3, 3>(0, kChord) = g.A;
-
-  // e_i = r_i - 1/2 kappa_i n with kappa_i = r_i . e1 and n = e1 + r1.
-  Matrix39 dn;
-  dn << g.A, g.dr[0];
   for (int i = 1; i < 3; ++i) {
-    const Eigen::Vector3d r = g.R.col(i);
+    const Vector3d r = g.R.col(i);
     g.kappa[i] = r.dot(e1);
     g.E.col(i) = r - (0.5 * g.kappa[i]) * g.n;
-    g.dKappa[i] << g.A * r, g.dr[i].transpose() * e1;
-    g.de[i] << Eigen::Matrix3d::Zero(), g.dr[i];
-    g.de[i] -= 0.5 * (g.n * g.dKappa[i].transpose() + g.kappa[i] * dn);
+    g.kappaOnGamma[i] = r.cross(e1);
   }
   return g;
+}
+
+// A v = (v - e1 (e1 . v)) / L: the chord direction's derivative de1/dc applied to v (A is
+// symmetric, so this also pulls a weight on de1 back to the chord).
+inline Vector3d chordProjection(const Geometry& g, const Vector3d& v) {
+  const Vector3d e1 = g.E.col(0);
+  return (v - e1.dot(v) * e1) / g.length;
+}
+
+// A X.
+inline Matrix3d chordProjectionColumns(const Geometry& g, const Matrix3d& X) {
+  Matrix3d r;
+  for (int j = 0; j < 3; ++j) r.col(j) = chordProjection(g, X.col(j));
+  return r;
+}
+
+// The twice-sines of (3) at one node with axes X = [x1 x2 x3] (T or U): [s_psi, s_theta, s_phi].
+inline Vector3d twiceSines(const Matrix3d& E, const Matrix3d& X) {
+  return {E.col(2).dot(X.col(1)) - X.col(2).dot(E.col(1)),
+          X.col(2).dot(E.col(0)) - E.col(2).dot(X.col(0)),
+          E.col(1).dot(X.col(0)) - X.col(1).dot(E.col(0))};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Residual.
+
+// A first derivative in the frame variables, the nodal spins left out:
+// d(.) = onE1 . de1 + onGamma . dgamma.
+struct FrameGradient {
+  Vector3d onE1, onGamma;
+};
+
+// d(e_i . v) for i = 2, 3 and a vector v held fixed: e_i moves with r_i, with kappa_i = r_i . e1
+// and with n = e1 + r1, where dr_j = dgamma x r_j. (d(e1 . v) = v . de1.)
+inline FrameGradient correctedAxisDotGradient(const Geometry& g, int i, const Vector3d& v) {
+  const Vector3d r = g.R.col(i);
+  const double nv = g.n.dot(v), kappa = g.kappa[i];
+  return {-0.5 * (nv * r + kappa * v),
+          r.cross(v) - 0.5 * (nv * g.kappaOnGamma[i] + kappa * g.R.col(0).cross(v))};
+}
+
+// sum_k lambda_k s_k over one node's three twice-sines equals sum_i e_i . p_i with
+// p_i = sum_j W_ij x_j and W = ~lambda (read off (3)); the columns of the result are the p_i.
+inline Matrix3d weightedAxes(const Matrix3d& X, const Vector3d& lambda) {
+  Matrix3d P;
+  P.col(0) = lambda[1] * X.col(2) - lambda[2] * X.col(1);
+  P.col(1) = lambda[2] * X.col(0) - lambda[0] * X.col(2);
+  P.col(2) = lambda[0] * X.col(1) - lambda[1] * X.col(0);
+  return P;
+}
+
+// The frame part of the gradient of Phi = sum_i e_i . p_i.
+inline FrameGradient weightedFrameGradient(const Geometry& g, const Matrix3d& p) {
+  FrameGradient sum{p.col(0), Vector3d::Zero()};
+  for (int i = 1; i < 3; ++i) {
+    const FrameGradient d = correctedAxisDotGradient(g, i, p.col(i));
+    sum.onE1 += d.onE1;
+    sum.onGamma += d.onGamma;
+  }
+  return sum;
+}
+
+// Phi's gradient on one node's spin: sum_i P_i x e_i over that node's weights (the axes turn,
+// d(e . x) = (x x e) . dspin).
+inline Vector3d weightsMoment(const Matrix3d& E, const Matrix3d& P) {
+  return P.col(0).cross(E.col(0)) + P.col(1).cross(E.col(1)) + P.col(2).cross(E.col(2));
+}
+
+// The gradient in a = [c, alpha, beta]: de1 = A dc and dgamma = G [dalpha; dbeta], with
+// G^T = [(I - ~w)/2; (I + ~w)/2].
+inline Vector9d toVariables(const Geometry& g, const FrameGradient& f, const Vector3d& onAlpha,
+                            const Vector3d& onBeta) {
+  const Vector3d wb = g.w.cross(f.onGamma);
+  Vector9d r;
+  r.head<3>() = chordProjection(g, f.onE1);
+  r.segment<3>(3) = 0.5 * (f.onGamma - wb) + onAlpha;
+  r.tail<3>() = 0.5 * (f.onGamma + wb) + onBeta;
+  return r;
 }
 
 // asin(s/2) and its first two derivatives with respect to s, with a clear error where the local
@@ -131,161 +229,259 @@ Geometry elementGeometry(const ElementNodes& nodes) {
 struct LocalRotation {
   double value, first, second;
 };
-LocalRotation localRotation(double twiceSine) {
+inline LocalRotation localRotation(double twiceSine) {
   if (!(std::abs(twiceSine) < 2.0))
     throw std::domain_error("corotational element: local rotation beyond 90 degrees");
   const double x = 0.5 * twiceSine, c2 = 1.0 - x * x, d = 1.0 / std::sqrt(c2);
   return {std::asin(x), 0.5 * d, 0.25 * x * d / c2};
 }
 
-// The twice-sines of (3) at one node with axes X = [x1 x2 x3] (T or U): [s_psi, s_theta, s_phi].
-Eigen::Vector3d twiceSines(const Eigen::Matrix3d& E, const Eigen::Matrix3d& X) {
-  return {E.col(2).dot(X.col(1)) - X.col(2).dot(E.col(1)),
-          X.col(2).dot(E.col(0)) - E.col(2).dot(X.col(0)),
-          E.col(1).dot(X.col(0)) - X.col(1).dot(E.col(0))};
-}
-
-// Gradient of e_i . x, x a nodal axis spun by the variables at `slot`: de_i^T x + (x x e_i) there.
-// e1 depends on the chord only (de_1 = [A 0 0]).
-Vector9d axisDotGradient(const Geometry& g, int i, const Eigen::Vector3d& x, int slot) {
-  Vector9d r;
-  if (i == 0)
-    r << g.A * x, Eigen::Matrix<double, 6, 1>::Zero();
-  else
-    r.noalias() = g.de[i].transpose() * x;
-  r.segment<3>(slot) += x.cross(g.E.col(i));
-  return r;
-}
-
-// Rows of S: gradients of the six twice-sines (node 1 in rows 0-2, node 2 in rows 4-6, in the
-// order of twiceSines) and of the length L (row 3).
-Matrix79 localGradients(const Geometry& g) {
-  Matrix79 S;
-  const Eigen::Matrix3d* axes[2] = {&g.T, &g.U};
-  const int slots[2] = {kAlpha, kBeta}, rows[2] = {0, 4};
-  for (int node = 0; node < 2; ++node) {
-    const Eigen::Matrix3d& X = *axes[node];
-    const int slot = slots[node], row = rows[node];
-    S.row(row) = axisDotGradient(g, 2, X.col(1), slot) - axisDotGradient(g, 1, X.col(2), slot);
-    S.row(row + 1) = axisDotGradient(g, 0, X.col(2), slot) - axisDotGradient(g, 2, X.col(0), slot);
-    S.row(row + 2) = axisDotGradient(g, 1, X.col(0), slot) - axisDotGradient(g, 0, X.col(1), slot);
+// K_l of (5) applied to d_l: it couples only psi1 with psi2, theta1 with theta2 and phi1 with
+// phi2, and u_l with nothing.
+inline Vector7d localStiffnessTimes(const BeamStiffness& k, double restLength, const Vector7d& d) {
+  const double ga = k.GJ / restLength, ei = k.EI / restLength, ea = k.EA / restLength;
+  Vector7d f;
+  f[0] = ga * (d[0] - d[4]);
+  f[4] = -f[0];
+  for (int i = 1; i < 3; ++i) {
+    f[i] = ei * (4 * d[i] + 2 * d[i + 4]);
+    f[i + 4] = ei * (2 * d[i] + 4 * d[i + 4]);
   }
-  S.row(3).setZero();
-  S.row(3).segment<3>(kChord) = g.E.col(0);
-  return S;
+  f[3] = ea * d[3];
+  return f;
 }
 
-// sum_k lambda_k s_k over one node's three twice-sines equals sum_i e_i . p_i with
-// p_i = sum_j W_ij x_j and W = ~lambda (read off (3)); the columns of the result are the p_i.
-Eigen::Matrix3d weightedAxes(const Eigen::Matrix3d& X, const Eigen::Vector3d& lambda) {
-  return X * skew(lambda).transpose();
+// ---------------------------------------------------------------------------------------------
+// Tangent.
+
+// The rows of S but the length's, in the frame variables: for each of the six twice-sines (node
+// 1's psi, theta, phi, then node 2's) its gradient on [de1; dgamma], and on its own node's spin.
+struct TwiceSineGradients {
+  Matrix6d onFrame;          // column k: twice-sine k's
+  Matrix3d onAlpha, onBeta;  // columns: node 1's on dalpha, node 2's on dbeta
+};
+
+// One node's three (axes X = [x1 x2 x3]): s_psi = e3 . x2 - e2 . x3, s_theta = e1 . x3 - e3 . x1,
+// s_phi = e2 . x1 - e1 . x2. By correctedAxisDotGradient, e_i . x (i = 2, 3) has
+// -1/2 ((n . x) r_i + kappa_i x) on de1 and r_i x x - 1/2 ((n . x) k_i + kappa_i r1 x x) on dgamma
+// (k_i = r_i x e1), written out here to share the cross products; e1 . x has x on de1.
+void setNodeTwiceSineGradients(const Geometry& g, const Matrix3d& X, int node,
+                               TwiceSineGradients& s) {
+  const Matrix3d& E = g.E;
+  const Vector3d r1 = g.R.col(0), r2 = g.R.col(1), r3 = g.R.col(2);
+  const Vector3d x1 = X.col(0), x2 = X.col(1), x3 = X.col(2);
+  const Vector3d &k2 = g.kappaOnGamma[1], &k3 = g.kappaOnGamma[2];
+  const double kappa2 = g.kappa[1], kappa3 = g.kappa[2];
+  const double n1 = g.n.dot(x1), n2 = g.n.dot(x2), n3 = g.n.dot(x3);
+  const Vector3d r1x1 = r1.cross(x1);
+  auto onE1 = s.onFrame.block<3, 3>(0, 3 * node);
+  auto onGamma = s.onFrame.block<3, 3>(3, 3 * node);
+  onE1.col(0) = 0.5 * (n3 * r2 + kappa2 * x3 - n2 * r3 - kappa3 * x2);
+  onE1.col(1) = x3 + 0.5 * (n1 * r3 + kappa3 * x1);
+  onE1.col(2) = -x2 - 0.5 * (n1 * r2 + kappa2 * x1);
+  onGamma.col(0) = r3.cross(x2) - r2.cross(x3) +
+                   0.5 * (n3 * k2 - n2 * k3 + r1.cross(kappa2 * x3 - kappa3 * x2));
+  onGamma.col(1) = x1.cross(r3) + 0.5 * (n1 * k3 + kappa3 * r1x1);
+  onGamma.col(2) = r2.cross(x1) - 0.5 * (n1 * k2 + kappa2 * r1x1);
+  Matrix3d& spin = node == 0 ? s.onAlpha : s.onBeta;
+  spin.col(0) = x2.cross(E.col(2)) - x3.cross(E.col(1));
+  spin.col(1) = x3.cross(E.col(0)) - x1.cross(E.col(2));
+  spin.col(2) = x1.cross(E.col(1)) - x2.cross(E.col(0));
 }
 
-// <e1''; p> = d2(p . c/|c|)/dc2 = -(p e1^T + e1 p^T + (p . e1)(I - 3 e1 e1^T)) / L^2.
-Eigen::Matrix3d chordDirectionCurvature(const Geometry& g, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d e1 = g.E.col(0);
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  return -(p * e1.transpose() + e1 * p.transpose() +
-           p.dot(e1) * (I - 3.0 * e1 * e1.transpose())) /
-         g.lengthSquared;
-}
+// The 12x12 symmetric matrix of second-order terms over the frame variables
+// v = [de1, dgamma, dalpha, dbeta] in 3x3 blocks, named by row and column variable (e, g, a, b);
+// those below the diagonal are the transposes of these.
+struct FrameHessian {
+  Matrix3d ee, eg, ea, eb, gg, ga, gb, aa, ab, bb;
+};
 
-// <r''; rho> = d2(sum_i rho_i . r_i)/d(alpha, beta)2. With r_i = exp(~gamma) r_i(0) and
-// gamma = G [alpha; beta] + gamma2 (setMeanRotation):
-//   G^T M G + d2(m . gamma2),  M = sum_i sym(rho_i r_i^T) - (rho_i . r_i) I,  m = sum_i r_i x rho_i.
-// m . gamma2 = delta^T Am sigma + delta^T Bm delta with Am = (w m^T - (m.w) I)/8 and
-// Bm = w (w x m)^T / 8; alpha = (sigma - delta)/2, beta = (sigma + delta)/2 gives the blocks.
-Matrix6 meanRotationCurvature(const Geometry& g, const Eigen::Vector3d rho[3]) {
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d r = g.R.col(i);
-    M += rho[i] * r.transpose();
-    M.diagonal().array() -= rho[i].dot(r);
-    m += r.cross(rho[i]);
+// S^T (D K_l D + diag(f d'')) S over the six twice-sines (the length's row of S, decoupled from
+// them, is addChordTerms'). The middle matrix M couples s_k of node 1 only with s_k of node 2
+// (K_l's pairs): (M s)_j = m11_j s_j + m12_j s_j', (M s)_j' = m12_j s_j + m22_j s_j', j' the
+// same twice-sine at node 2. A twice-sine turns only its own node's axes, so the spin blocks
+// take only the pairs' own entries.
+FrameHessian firstDerivativeProducts(const TwiceSineGradients& s, const BeamStiffness& k,
+                                     double restLength, const double first[6],
+                                     const double second[6], const double force[6]) {
+  const double ga = k.GJ / restLength, ei = k.EI / restLength;
+  const double own[3] = {ga, 4 * ei, 4 * ei}, mutual[3] = {-ga, 2 * ei, 2 * ei};
+  Vector3d m11, m12, m22;
+  for (int j = 0; j < 3; ++j) {
+    const int l = j + 3;
+    m11[j] = first[j] * first[j] * own[j] + force[j] * second[j];
+    m22[j] = first[l] * first[l] * own[j] + force[l] * second[l];
+    m12[j] = first[j] * first[l] * mutual[j];
   }
-  Matrix6 H = g.G.transpose() * symmetricPart(M) * g.G;
+  const Matrix6d& x = s.onFrame;
+  Matrix6d Mx;  // M applied to the twice-sines
+  Mx.leftCols<3>() = x.leftCols<3>() * m11.asDiagonal() + x.rightCols<3>() * m12.asDiagonal();
+  Mx.rightCols<3>() = x.leftCols<3>() * m12.asDiagonal() + x.rightCols<3>() * m22.asDiagonal();
+  const Matrix3d alpha11 = s.onAlpha * m11.asDiagonal(), alpha12 = s.onAlpha * m12.asDiagonal();
+  const Matrix3d beta22 = s.onBeta * m22.asDiagonal();
+  FrameHessian F;
+  F.ee = timesTransposed(x.topRows<3>(), Mx.topRows<3>());
+  const Matrix63 onGamma = timesTransposed(x, Mx.bottomRows<3>());  // [eg; gg]
+  const Matrix63 onAlpha = timesTransposed(Mx.leftCols<3>(), s.onAlpha);  // [ea; ga]
+  const Matrix63 onBeta = timesTransposed(Mx.rightCols<3>(), s.onBeta);   // [eb; gb]
+  F.eg = onGamma.topRows<3>();
+  F.gg = onGamma.bottomRows<3>();
+  F.ea = onAlpha.topRows<3>();
+  F.ga = onAlpha.bottomRows<3>();
+  F.eb = onBeta.topRows<3>();
+  F.gb = onBeta.bottomRows<3>();
+  F.aa = timesTransposed(alpha11, s.onAlpha);
+  F.ab = timesTransposed(alpha12, s.onBeta);
+  F.bb = timesTransposed(beta22, s.onBeta);
+  return F;
+}
 
-  const Eigen::Vector3d& w = g.w;
-  const Eigen::Matrix3d Am = (w * m.transpose() - m.dot(w) * Eigen::Matrix3d::Identity()) / 8.0;
-  const Eigen::Matrix3d Bs = (w * w.cross(m).transpose()) / 8.0;
-  const Eigen::Matrix3d B = Bs + Bs.transpose(), Aa = Am + Am.transpose();
-  const Eigen::Matrix3d Ad = Am.transpose() - Am;
-  H.block<3, 3>(0, 0) += B - Aa;
-  H.block<3, 3>(3, 3) += B + Aa;
-  H.block<3, 3>(0, 3) += Ad - B;
-  H.block<3, 3>(3, 0) -= Ad + B;
-  return H;
+// The part of <e''; p> bilinear in the frame variables (e1's own curvature is addChordTerms', the
+// second-order part of gamma addMeanRotationSecondOrder's). e_i = r_i - 1/2 kappa_i n with
+// kappa_i = r_i . e1 and mu_i = p_i . n passes its weight on to r_j (rho_j), and the mean
+// rotation's curvature sum_j rho_j . r_j'' adds sym(M) to gg with M = sum_j rho_j r_j^T
+// - (rho_j . r_j) I; the products of the first derivatives of kappa_i and mu_i
+// (kappa' = [r_i, r_i x e1], mu' = [p_i, r1 x p_i] on [de1, dgamma]) and mu_i times the cross term
+// of kappa_i'' (de1 . dr_i, dr_i = dgamma x r_i) give the rest.
+void addFrameCurvature(const Geometry& g, const Matrix3d& p, FrameHessian& F) {
+  const Vector3d e1 = g.E.col(0), r1 = g.R.col(0), r2 = g.R.col(1), r3 = g.R.col(2);
+  const Vector3d p2 = p.col(1), p3 = p.col(2);
+  const Vector3d &k2 = g.kappaOnGamma[1], &k3 = g.kappaOnGamma[2];
+  const Vector3d m2 = r1.cross(p2), m3 = r1.cross(p3);  // mu_i's gradients on dgamma
+  const double mu2 = p2.dot(g.n), mu3 = p3.dot(g.n);
+  const Vector3d rho1 = -0.5 * (g.kappa[1] * p2 + g.kappa[2] * p3);
+  const Vector3d rho2 = p2 - (0.5 * mu2) * e1, rho3 = p3 - (0.5 * mu3) * e1;
+  // Column by column: C = sum_i r_i p_i^T, V = sum_i r_i m_i^T + p_i k_i^T and
+  // N = sum_j rho_j r_j^T - sum_i k_i m_i^T (i = 2, 3).
+  Matrix3d C, V, N;
+  for (int j = 0; j < 3; ++j) {
+    C.col(j) = p2[j] * r2 + p3[j] * r3;
+    V.col(j) = m2[j] * r2 + m3[j] * r3 + k2[j] * p2 + k3[j] * p3;
+    N.col(j) = r1[j] * rho1 + r2[j] * rho2 + r3[j] * rho3 - m2[j] * k2 - m3[j] * k3;
+  }
+  F.ee -= 0.5 * (C + C.transpose());
+  F.eg -= 0.5 * V;
+  addCrossMatrix((0.5 * mu2) * r2 + (0.5 * mu3) * r3, F.eg);
+  F.gg += 0.5 * (N + N.transpose());
+  F.gg.diagonal().array() -= rho1.dot(r1) + rho2.dot(r2) + rho3.dot(r3);
+}
+
+// e'^T p' for one node's weights P (p_i' = -~P_i dspin): with de_i = D_i^a de1 + D_i^b dgamma it
+// adds Y = -sum_i D_i^a^T ~P_i to the block of de1 and that node's spin (eSpin: F_ea or F_eb)
+// and Z = -sum_i D_i^b^T ~P_i to the block of dgamma and the spin (gSpin: F_ga or F_gb):
+// D_1^a = I, D_1^b = 0 and, for i = 2, 3, D_i^a = -1/2 (n r_i^T + kappa_i I),
+// D_i^b = -~r_i - 1/2 n (r_i x e1)^T + 1/2 kappa_i ~r1. (~a ~b = b a^T - (a . b) I.)
+void addNodeCoupling(const Geometry& g, const Matrix3d& P, Matrix3d& eSpin, Matrix3d& gSpin) {
+  const Vector3d r1 = g.R.col(0), r2 = g.R.col(1), r3 = g.R.col(2);
+  const Vector3d P2 = P.col(1), P3 = P.col(2);
+  const Vector3d n2 = 0.5 * g.n.cross(P2), n3 = 0.5 * g.n.cross(P3);
+  const Vector3d &k2 = g.kappaOnGamma[1], &k3 = g.kappaOnGamma[2];
+  const Vector3d kappaP = 0.5 * (g.kappa[1] * P2 + g.kappa[2] * P3);
+  for (int j = 0; j < 3; ++j) {
+    eSpin.col(j) += n2[j] * r2 + n3[j] * r3;
+    gSpin.col(j) += n2[j] * k2 + n3[j] * k3 - r2[j] * P2 - r3[j] * P3 + r1[j] * kappaP;
+  }
+  addCrossMatrix(kappaP - P.col(0), eSpin);
+  gSpin.diagonal().array() += r2.dot(P2) + r3.dot(P3) - r1.dot(kappaP);
 }
 
 // <x''; y> for x = exp(~alpha) P at alpha = 0, summed over three pairs (columns of P and Y):
 // d2(y . (P + alpha x P + 1/2 alpha x (alpha x P))) = sym(y P^T) - (y . P) I.
-Eigen::Matrix3d nodalAxesCurvature(const Eigen::Matrix3d& Y, const Eigen::Matrix3d& P) {
-  Eigen::Matrix3d H = symmetricPart(Y * P.transpose());
-  H.diagonal().array() -= (Y.transpose() * P).trace();
+inline void addNodalAxesCurvature(const Matrix3d& Y, const Matrix3d& P, Matrix3d& H) {
+  const Matrix3d YP = timesTransposed(Y, P);
+  H += 0.5 * (YP + YP.transpose());
+  H.diagonal().array() -= Y.col(0).dot(P.col(0)) + Y.col(1).dot(P.col(1)) + Y.col(2).dot(P.col(2));
+}
+
+// Phi'' (lambda frozen; see the file comment) but the second derivatives of e1 and gamma
+// themselves, P and Q the two nodes' weights.
+void addTwiceSineCurvature(const Geometry& g, const Matrix3d& P, const Matrix3d& Q,
+                           FrameHessian& F) {
+  addFrameCurvature(g, P + Q, F);    // <e_i''; p_i>
+  addNodeCoupling(g, P, F.ea, F.ga);  // e'^T p' + p'^T e'
+  addNodeCoupling(g, Q, F.eb, F.gb);
+  addNodalAxesCurvature(g.E, P, F.aa);  // <p_i''; e_i>
+  addNodalAxesCurvature(g.E, Q, F.bb);
+}
+
+// The symmetric Hessian over [c, alpha, beta] in 3x3 blocks; those below the diagonal are the
+// transposes of these.
+struct Hessian {
+  Matrix3d cc, ca, cb, aa, ab, bb;
+};
+
+// H = B^T F B for [de1; dgamma; dalpha; dbeta] = B [dc; dalpha; dbeta]: de1 = A dc and
+// dgamma = G_alpha dalpha + G_beta dbeta with G_alpha = (I + W)/2, G_beta = (I - W)/2, W = ~w
+// (so G_alpha^T = G_beta). So H_ca = A (F_eg G_alpha + F_ea), and e.g.
+// H_aa = G_alpha^T F_gg G_alpha + G_alpha^T F_ga + F_ga^T G_alpha + F_aa, where with K = F_gg W
+// and W F_gg = -K^T (F_gg is symmetric) G_alpha^T F_gg G_alpha = (F_gg + K + K^T - W K)/4 and
+// G_alpha^T F_ga + F_ga^T G_alpha = sym(F_ga - W F_ga).
+Hessian chainRule(const Geometry& g, const FrameHessian& F) {
+  const Vector3d& w = g.w;
+  Hessian H;
+  H.cc = chordProjectionColumns(g, chordProjectionColumns(g, F.ee).transpose());  // A ee A
+  const Matrix3d egW = crossRows(F.eg, w);
+  H.ca = chordProjectionColumns(g, 0.5 * (F.eg + egW) + F.ea);
+  H.cb = chordProjectionColumns(g, 0.5 * (F.eg - egW) + F.eb);
+  const Matrix3d K = crossRows(F.gg, w), WK = crossColumns(w, K);
+  const Matrix3d Wga = crossColumns(w, F.ga), Wgb = crossColumns(w, F.gb);
+  H.aa = 0.25 * (F.gg + K + K.transpose() - WK) + F.aa;
+  H.aa += 0.5 * (F.ga - Wga + F.ga.transpose() - Wga.transpose());
+  H.ab = 0.25 * (F.gg - K + K.transpose() + WK) + F.ab;
+  H.ab += 0.5 * (F.gb - Wgb + F.ga.transpose() + Wga.transpose());
+  H.bb = 0.25 * (F.gg - K - K.transpose() - WK) + F.bb;
+  H.bb += 0.5 * (F.gb + Wgb + F.gb.transpose() + Wgb.transpose());
   return H;
 }
 
-// Hessian of Phi = sum_k lambda_k s_k = sum_i e_i . p_i (lambda frozen; see the file comment),
-// added to the lower triangle of H (the upper one is left alone: H is symmetric).
-void addTwiceSineCurvature(const Geometry& g, const Vector7d& lambda, Matrix9d& H) {
-  const Eigen::Matrix3d P = weightedAxes(g.T, lambda.head<3>());  // spun by alpha
-  const Eigen::Matrix3d Q = weightedAxes(g.U, lambda.tail<3>());  // spun by beta
-  const Eigen::Matrix3d p = P + Q;
-  const Eigen::Vector3d e1 = g.E.col(0);
-
-  // <e_i''; p_i>. e1 takes p_1 directly; e_i = r_i - 1/2 kappa_i n (i = 2, 3) passes its weight on
-  // to r_i, to e1 and r1 (through kappa_i and n), and adds products of the first derivatives of
-  // kappa_i = r_i . e1 and mu_i = p_i . n, and mu_i times the cross term e1'^T r_i' of kappa_i''.
-  Eigen::Vector3d onE1 = p.col(0);
-  Eigen::Vector3d onR[3] = {Eigen::Vector3d::Zero(), p.col(1), p.col(2)};
-  for (int i = 1; i < 3; ++i) {
-    const Eigen::Vector3d pi = p.col(i), r = g.R.col(i);
-    const double mu = pi.dot(g.n);
-    Vector9d dMu;
-    dMu << g.A * pi, g.dr[0].transpose() * pi;
-    onE1 -= 0.5 * (g.kappa[i] * pi + mu * r);
-    onR[0] -= (0.5 * g.kappa[i]) * pi;
-    onR[i] -= (0.5 * mu) * e1;
-    H.selfadjointView<Eigen::Lower>().rankUpdate(g.dKappa[i], dMu, -0.5);
-    const Matrix36 cross = (0.5 * mu) * g.A * g.dr[i];  // chord x spins
-    H.block<6, 3>(kAlpha, kChord) -= cross.transpose();
-  }
-  H.block<3, 3>(kChord, kChord) += chordDirectionCurvature(g, onE1);
-  H.block<6, 6>(kAlpha, kAlpha) += meanRotationCurvature(g, onR);
-
-  // e_i'^T p_i' + transpose, with p_i' = [0, -~P_i, -~Q_i]; e1' = [A 0 0] meets only the chord.
-  const auto dp = [&](int i) {
-    Matrix36 d;
-    d << -skew(P.col(i)), -skew(Q.col(i));
-    return d;
-  };
-  Eigen::Matrix<double, 9, 6> mixed;
-  mixed.topRows<3>().noalias() = g.A * dp(0);
-  mixed.bottomRows<6>().setZero();
-  for (int i = 1; i < 3; ++i) mixed.noalias() += g.de[i].transpose() * dp(i);
-  H.block<6, 3>(kAlpha, kChord) += mixed.topRows<3>().transpose();
-  H.block<6, 6>(kAlpha, kAlpha) += mixed.bottomRows<6>() + mixed.bottomRows<6>().transpose();
-
-  // <p_i''; e_i>: the nodal axes' own curvature.
-  H.block<3, 3>(kAlpha, kAlpha) += nodalAxesCurvature(g.E, P);
-  H.block<3, 3>(kBeta, kBeta) += nodalAxesCurvature(g.E, Q);
+// The chord-chord terms of L and e1 alone: EA/L0 e1 e1^T from the length's row [e1 0 0] of S,
+// N d2L = N A, and <e1''; p> = d2(p . c/|c|)/dc2 = -(p e1^T + e1 p^T + (p . e1)(I - 3 e1 e1^T))/L^2
+// for the weight p on de1 (the gradient's onE1).
+inline void addChordTerms(const Geometry& g, double axialStiffness, double axialForce,
+                          const Vector3d& p, Hessian& H) {
+  const Vector3d e1 = g.E.col(0);
+  const double pe = p.dot(e1) / g.lengthSquared, nl = axialForce / g.length;
+  const Vector3d q = p / g.lengthSquared;
+  H.cc.noalias() += ((axialStiffness - nl + 3.0 * pe) * e1 - q) * e1.transpose();
+  H.cc.noalias() -= e1 * q.transpose();
+  H.cc.diagonal().array() += nl - pe;
 }
 
-// K_l of (5) applied to the rows of x (a 7-vector or 7 x n): it couples only psi1 with psi2,
-// theta1 with theta2 and phi1 with phi2, so it is applied pair by pair rather than as a 7x7 product.
-template <typename Rows>
-Rows localStiffnessTimes(const BeamStiffness& k, double restLength, const Rows& x) {
-  const double ga = k.GJ / restLength, ei = k.EI / restLength, ea = k.EA / restLength;
-  Rows y;
-  y.row(0) = ga * (x.row(0) - x.row(4));
-  y.row(4) = -y.row(0);
-  for (int i = 1; i < 3; ++i) {
-    y.row(i) = ei * (4 * x.row(i) + 2 * x.row(i + 4));
-    y.row(i + 4) = ei * (2 * x.row(i) + 4 * x.row(i + 4));
-  }
-  y.row(3) = ea * x.row(3);
-  return y;
+// d2(m . gamma2) over (alpha, beta), m the weight on dgamma (the gradient's onGamma):
+// m . gamma2 = delta^T Am sigma + delta^T Bm delta with Am = (w m^T - (m.w) I)/8 and
+// Bm = w (w x m)^T / 8 (setMeanRotation); alpha = (sigma - delta)/2, beta = (sigma + delta)/2
+// gives the blocks.
+inline void addMeanRotationSecondOrder(const Geometry& g, const Vector3d& m, Hessian& H) {
+  const Vector3d w8 = g.w / 8.0, wxm = g.w.cross(m);
+  Matrix3d Am = w8 * m.transpose();
+  Am.diagonal().array() -= m.dot(w8);
+  Matrix3d B = w8 * wxm.transpose();
+  B += B.transpose().eval();
+  const Matrix3d Aa = Am + Am.transpose(), Ad = Am.transpose() - Am;
+  H.aa += B - Aa;
+  H.bb += B + Aa;
+  H.ab += Ad - B;
+}
+
+// The tangent in [u1 w1 u2 w2] from H over [c, alpha, beta]: the chord block enters with the
+// signs of c = u2 - u1.
+void scatterTangent(const Hessian& H, Eigen::Matrix<double, 12, 12>& t) {
+  t.block<3, 3>(0, 0) = H.cc;
+  t.block<3, 3>(0, 6) = -H.cc;
+  t.block<3, 3>(6, 0) = -H.cc;
+  t.block<3, 3>(6, 6) = H.cc;
+  t.block<3, 3>(0, 3) = -H.ca;
+  t.block<3, 3>(6, 3) = H.ca;
+  t.block<3, 3>(3, 0) = -H.ca.transpose();
+  t.block<3, 3>(3, 6) = H.ca.transpose();
+  t.block<3, 3>(0, 9) = -H.cb;
+  t.block<3, 3>(6, 9) = H.cb;
+  t.block<3, 3>(9, 0) = -H.cb.transpose();
+  t.block<3, 3>(9, 6) = H.cb.transpose();
+  t.block<3, 3>(3, 3) = H.aa;
+  t.block<3, 3>(3, 9) = H.ab;
+  t.block<3, 3>(9, 3) = H.ab.transpose();
+  t.block<3, 3>(9, 9) = H.bb;
 }
 
 }  // namespace
@@ -295,69 +491,57 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
   const Geometry g = elementGeometry(nodes);
 
   // Local DOF (3); u_l = L - L0 written so that small elongations keep their digits. first/second
-  // hold d d_l / d s and d2 d_l / d s2 (s the twice-sine; for u_l the variable is L itself).
-  const Eigen::Vector3d s1 = twiceSines(g.E, g.T), s2 = twiceSines(g.E, g.U);
-  const double twiceSine[7] = {s1[0], s1[1], s1[2], 0.0, s2[0], s2[1], s2[2]};
+  // hold d d_l / d s and d2 d_l / d s2 (s the twice-sine) of the rotational DOF, node 1 then 2.
+  const Vector3d s1 = twiceSines(g.E, g.T), s2 = twiceSines(g.E, g.U);
+  const double twiceSine[6] = {s1[0], s1[1], s1[2], s2[0], s2[1], s2[2]};
+  constexpr int kLocalIndex[6] = {0, 1, 2, 4, 5, 6};  // of the rotational DOF in d_l
   CorotationalResponse out;
-  Vector7d first, second;
-  for (int i = 0; i < 7; ++i) {
-    if (i == 3) continue;
-    const LocalRotation d = localRotation(twiceSine[i]);
-    out.localDeformation[i] = d.value;
-    first[i] = d.first;
-    second[i] = d.second;
+  double first[6], second[6];
+  for (int j = 0; j < 6; ++j) {
+    const LocalRotation d = localRotation(twiceSine[j]);
+    out.localDeformation[kLocalIndex[j]] = d.value;
+    first[j] = d.first;
+    second[j] = d.second;
   }
   out.localDeformation[3] =
       (g.lengthSquared - restLength * restLength) / (g.length + restLength);
-  first[3] = 1.0;
-  second[3] = 0.0;
-
   out.localForce = localStiffnessTimes(k, restLength, out.localDeformation);
   out.frame = g.E;
   out.length = g.length;
 
-  // F = S^T (d' f), mapped to the twelve nodal DOF [u1 w1 u2 w2] (the chord change is u2 - u1).
-  const Matrix79 S = localGradients(g);
-  const Vector7d lambda = first.cwiseProduct(out.localForce);
-  const Vector9d gradient = S.transpose() * lambda;
-  out.force << -gradient.segment<3>(kChord), gradient.segment<3>(kAlpha),
-      gradient.segment<3>(kChord), gradient.segment<3>(kBeta);
+  // F = gradient of Phi + N L, lambda = d' f, N = f_axial; mapped to the twelve nodal DOF
+  // [u1 w1 u2 w2] (the chord change is u2 - u1).
+  double force[6];
+  for (int j = 0; j < 6; ++j) force[j] = out.localForce[kLocalIndex[j]];
+  const Matrix3d P =
+      weightedAxes(g.T, {first[0] * force[0], first[1] * force[1], first[2] * force[2]});
+  const Matrix3d Q =
+      weightedAxes(g.U, {first[3] * force[3], first[4] * force[4], first[5] * force[5]});
+  const FrameGradient f = weightedFrameGradient(g, P + Q);
+  const double axialForce = out.localForce[3];
+  Vector9d gradient = toVariables(g, f, weightsMoment(g.E, P), weightsMoment(g.E, Q));
+  gradient.head<3>() += axialForce * g.E.col(0);
+  out.force.head<3>() = -gradient.head<3>();
+  out.force.segment<3>(3) = gradient.segment<3>(3);
+  out.force.segment<3>(6) = gradient.head<3>();
+  out.force.tail<3>() = gradient.tail<3>();
   if (!wantTangent) return out;
 
-  // H = S^T (D K_l D + diag(f d'')) S + Phi'' + N d2L (file comment). H is symmetric: only its
-  // lower triangle is computed, then mirrored. (lazyProduct: at these sizes Eigen would otherwise
-  // take its blocked GEMM path, packing and all.)
-  const Matrix79 J = first.asDiagonal() * S;  // d d_l / da
-  const Matrix79 middleS =
-      first.asDiagonal() * localStiffnessTimes(k, restLength, J) +
-      second.cwiseProduct(out.localForce).asDiagonal() * S;
-  Matrix9d H = Matrix9d::Zero();  // (zeroed so that the unused upper triangle holds no garbage)
-  H.triangularView<Eigen::Lower>() = S.transpose().lazyProduct(middleS);
-  Vector7d rotationWeights = lambda;
-  rotationWeights[3] = 0.0;
-  addTwiceSineCurvature(g, rotationWeights, H);
-  H.block<3, 3>(kChord, kChord) += out.localForce[3] * g.A;
-  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
-
-  // Scatter into [u1 w1 u2 w2]: the chord block enters with the signs of c = u2 - u1.
-  Eigen::Matrix<double, 12, 12>& t = out.tangent;
-  const int chordRows[2] = {0, 6};
-  const double chordSign[2] = {-1.0, 1.0};
-  const int spinRows[2] = {3, 9};
-  const int spinVars[2] = {kAlpha, kBeta};
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      t.block<3, 3>(chordRows[a], chordRows[b]) =
-          (chordSign[a] * chordSign[b]) * H.block<3, 3>(kChord, kChord);
-      t.block<3, 3>(chordRows[a], spinRows[b]) = chordSign[a] * H.block<3, 3>(kChord, spinVars[b]);
-      t.block<3, 3>(spinRows[a], chordRows[b]) = chordSign[b] * H.block<3, 3>(spinVars[a], kChord);
-      t.block<3, 3>(spinRows[a], spinRows[b]) = H.block<3, 3>(spinVars[a], spinVars[b]);
-    }
+  // H = S^T (D K_l D + diag(f d'')) S + Phi'' + N d2L (file comment).
+  TwiceSineGradients s;
+  setNodeTwiceSineGradients(g, g.T, 0, s);
+  setNodeTwiceSineGradients(g, g.U, 1, s);
+  FrameHessian F = firstDerivativeProducts(s, k, restLength, first, second, force);
+  addTwiceSineCurvature(g, P, Q, F);
+  Hessian H = chainRule(g, F);
+  addChordTerms(g, k.EA / restLength, axialForce, f.onE1, H);
+  addMeanRotationSecondOrder(g, f.onGamma, H);
+  scatterTangent(H, out.tangent);
   // Spins do not commute: the moment at the spun triad exp(~b) T, differentiated with respect to b,
   // picks up -1/2 ~m besides the Hessian (from exp(~a) exp(~b) = exp(~(a + b + a x b / 2 + ...))).
   // This is what makes the corotational tangent non-symmetric away from equilibrium.
-  t.block<3, 3>(3, 3) -= 0.5 * skew(out.force.segment<3>(3));
-  t.block<3, 3>(9, 9) -= 0.5 * skew(out.force.segment<3>(9));
+  addCrossMatrix(-0.5 * out.force.segment<3>(3), out.tangent.block<3, 3>(3, 3));
+  addCrossMatrix(-0.5 * out.force.segment<3>(9), out.tangent.block<3, 3>(9, 9));
   return out;
 }
 
