@@ -2,7 +2,7 @@
 // second-order Jet over the nine variables it depends on. This is the element's first
 // implementation, kept as the oracle the fast analytic one (corotational_element.cpp) is tested
 // against: it is short, follows formulation.md §1 line by line and has no hand-derived
-// derivative in it. About 25 times slower than evaluateCorotationalElement; not for production.
+// derivative in it. About 50 times slower than evaluateCorotationalElement; not for production.
 #pragma once
 
 #include "beam/corotational_element.h"
