@@ -26,10 +26,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <NOX.H>
 #include <NOX_Solver_Factory.H>
@@ -76,6 +79,30 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
+// the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
+// cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
+double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
+  using HostView = decltype(std::declval<const TVector&>().getLocalViewHost(Tpetra::Access::ReadOnly));
+  std::vector<RCP<const TVector>> vectors;
+  std::vector<HostView> views;
+  std::vector<double> scale;
+  for (const auto& [c, v] : terms) {
+    const auto& thyra = dynamic_cast<const NOX::Thyra::Vector&>(*v).getThyraVector();
+    vectors.push_back(Converter::getConstTpetraVector(Teuchos::rcpFromRef(thyra)));
+    views.push_back(vectors.back()->getLocalViewHost(Tpetra::Access::ReadOnly));
+    scale.push_back(c);
+  }
+  const size_t n = views.front().extent(0);
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double value = 0;
+    for (size_t k = 0; k < views.size(); ++k) value += scale[k] * views[k].data()[i];
+    sum += value * value;
+  }
+  return std::sqrt(globalSum(sum));
+}
+
 // problem.evaluate returned false: unwinds NOX back to NewtonSolver::solve.
 struct EvaluateFailed : std::runtime_error {
   EvaluateFailed() : std::runtime_error("problem.evaluate returned false") {}
@@ -99,8 +126,11 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
       : problem_(problem), structure_(s) {
     using MEB = Thyra::ModelEvaluatorBase;
     space_ = Thyra::createVectorSpace<double, LO, GO, NodeType>(s.rowMap);
-    importer_ = rcp(new Tpetra::Import<LO, GO, NodeType>(s.rowMap, s.overlapMap));
-    xOverlap_ = rcp(new TVector(s.overlapMap));
+    // On one rank the overlap is the owned rows: the iterate is read in place, with no import.
+    if (!s.overlapMap->isSameAs(*s.rowMap)) {
+      importer_ = rcp(new Tpetra::Import<LO, GO, NodeType>(s.rowMap, s.overlapMap));
+      xOverlap_ = rcp(new TVector(s.overlapMap));
+    }
     W_ = rcp(new Matrix(s.graph));
     W_->fillComplete();  // values zero; resumeFill/fillComplete on every evaluation from now on
     fillParams_ = rcp(new Teuchos::ParameterList);
@@ -158,8 +188,9 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     if (fOut.is_null() && wOut.is_null()) return;
 
     auto xOwned = Converter::getConstTpetraVector(inArgs.get_x());
-    xOverlap_->doImport(*xOwned, *importer_, Tpetra::INSERT);
-    auto xView = xOverlap_->getLocalViewHost(Tpetra::Access::ReadOnly);
+    if (!importer_.is_null()) xOverlap_->doImport(*xOwned, *importer_, Tpetra::INSERT);
+    const TVector& xRead = importer_.is_null() ? *xOwned : *xOverlap_;
+    auto xView = xRead.getLocalViewHost(Tpetra::Access::ReadOnly);
     const double* x = xView.data();
     const size_t nx = xView.extent(0);
 
@@ -277,10 +308,8 @@ class TimedGroup : public NOX::Thyra::Group {
     *seconds_ += secondsSince(start);
     if (status == NOX::Abstract::Group::Ok) {
       const NOX::Abstract::Vector& dx = getNewton();
-      if (total_.is_null()) total_ = dx.clone(NOX::ShapeCopy);
-      total_->update(1.0, getX(), 1.0, dx, 0.0);
-      total_->update(1.0, *start_, 1.0);
-      const double step = dx.norm(), total = total_->norm();
+      const double step = combinationNorm({{1.0, &dx}});
+      const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
       const double epsilon = total > 1e-30 ? step / total : step;
       if (epsilon <= updateTolerance_) problemModel_->expectLastEvaluation();
     }
@@ -292,7 +321,6 @@ class TimedGroup : public NOX::Thyra::Group {
   double* seconds_;
   double updateTolerance_;
   RCP<const NOX::Abstract::Vector> start_;
-  RCP<NOX::Abstract::Vector> total_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -313,12 +341,8 @@ class RelativeUpdateTest : public NOX::StatusTest::Generic {
     }
     const NOX::Abstract::Vector& x = solver.getSolutionGroup().getX();
     const NOX::Abstract::Vector& xOld = solver.getPreviousSolutionGroup().getX();
-    if (work_.is_null()) work_ = x.clone(NOX::ShapeCopy);
-    work_->update(1.0, x, -1.0, xOld, 0.0);
-    const double dx = work_->norm(NOX::Abstract::Vector::TwoNorm);
-    if (total_.is_null()) total_ = x.clone(NOX::ShapeCopy);
-    total_->update(1.0, x, 1.0, *start_, 0.0);
-    const double xn = total_->norm(NOX::Abstract::Vector::TwoNorm);
+    const double dx = combinationNorm({{1.0, &x}, {-1.0, &xOld}});
+    const double xn = combinationNorm({{1.0, &x}, {1.0, start_.get()}});
     epsilon_ = xn > 1e-30 ? dx / xn : dx;
     status_ = (std::isfinite(epsilon_) && epsilon_ <= tolerance_) ? NOX::StatusTest::Converged
                                                                  : NOX::StatusTest::Unconverged;
@@ -337,7 +361,6 @@ class RelativeUpdateTest : public NOX::StatusTest::Generic {
   double epsilon_ = std::numeric_limits<double>::quiet_NaN();
   NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
   RCP<const NOX::Abstract::Vector> start_;
-  RCP<NOX::Abstract::Vector> work_, total_;
 };
 
 // Converged when |F| <= tolerance * force scale + round-off floor of the problem's last evaluation.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "catalogue.h"
@@ -626,18 +627,25 @@ bool StageRunner::stopConditionMet(const StageSpec& stage) const {
 
 void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures,
                                  const ElementResults& results) {
-  auto add = [&](const std::string& label, double value, const std::string& unit) {
-    auto [it, fresh] = envelope_.try_emplace(label, Extremes{value, value, unit});
+  auto add = [&](const std::string& label, double min, double max, const std::string& unit) {
+    auto [it, fresh] = envelope_.try_emplace(label, Extremes{min, max, unit});
     if (!fresh) {
-      it->second.min = std::min(it->second.min, value);
-      it->second.max = std::max(it->second.max, value);
+      it->second.min = std::min(it->second.min, min);
+      it->second.max = std::max(it->second.max, max);
     }
   };
-  for (size_t c = 0; c < results.names.size(); ++c)
-    for (int e = 0; e < model_.elementCount(); ++e)
-      if (model_.elements[e].active) add(results.names[c], results.values[c][e], results.units[c]);
+  // Each column's extremes over the elements first: one look-up per column and step.
+  for (size_t c = 0; c < results.names.size(); ++c) {
+    double min = std::numeric_limits<double>::infinity(), max = -min;
+    for (int e = 0; e < model_.elementCount(); ++e) {
+      if (!model_.elements[e].active) continue;
+      min = std::min(min, results.values[c][e]);
+      max = std::max(max, results.values[c][e]);
+    }
+    if (min <= max) add(results.names[c], min, max, results.units[c]);
+  }
   for (const SummaryLine& f : figures)
-    if (f.label.find(" node") == std::string::npos) add(f.label, f.value, f.unit);
+    if (f.label.find(" node") == std::string::npos) add(f.label, f.value, f.value, f.unit);
 }
 
 std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
