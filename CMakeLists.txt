@@ -37,6 +37,9 @@ target_compile_options(pipelay_core PRIVATE ${PIPELAY_WARNINGS})
 # times the cost.
 set_source_files_properties(physics/waves/wave_field.cpp physics/vessel/vessel_motion.cpp
                             PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-fvect-cost-model=dynamic")
+# The element loops and the assembly run at every Newton iteration: -O3 unrolls and inlines their
+# fixed-size Eigen products, which -O2 leaves as loops and calls.
+target_compile_options(pipelay_core PRIVATE -O3)
 
 # The solver layer: the only code that includes Trilinos headers.
 file(GLOB PIPELAY_SOLVER_SOURCES CONFIGURE_DEPENDS src/solver/*.cpp)
@@ -47,6 +50,8 @@ target_include_directories(pipelay_solver PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pipelay_solver PUBLIC ${Trilinos_LIBRARIES} ${Trilinos_TPL_LIBRARIES} Eigen3::Eigen
                       MPI::MPI_CXX)
 target_compile_options(pipelay_solver PRIVATE ${PIPELAY_WARNINGS})
+# The block-tridiagonal LU's 6x6 products, as the element loops above.
+set_source_files_properties(src/solver/banded_solver.cpp PROPERTIES COMPILE_OPTIONS -O3)
 
 add_executable(pipelay src/app/main.cpp)
 target_link_libraries(pipelay PRIVATE pipelay_core pipelay_solver)
