@@ -3,9 +3,14 @@
 
 #include <mpi.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 
 #include <Tpetra_Core.hpp>
 
@@ -35,11 +40,29 @@ ParallelSession::ParallelSession(int* argc, char*** argv) {
   if (std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr) {
     setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
     setenv("OMPI_MCA_pml", "ob1", 0);
+    // Isolated singletons of one user share a session directory (<tmp>/ompi.<host>.<uid>/jf.0):
+    // one process finishing removes it while another creates its own in it, whose MPI_Init then
+    // fails ("A call to mkdir was unable to create the desired directory", open-mpi/ompi#8510;
+    // seen under ctest -j2). A base directory per process keeps them apart.
+    if (std::getenv("OMPI_MCA_orte_tmpdir_base") == nullptr) {
+      std::error_code error;
+      const std::filesystem::path base =
+          std::filesystem::temp_directory_path(error) / ("pipelay-mpi." + std::to_string(getpid()));
+      std::filesystem::create_directories(base, error);
+      if (!error) {
+        sessionDirectory_ = base.string();
+        setenv("OMPI_MCA_orte_tmpdir_base", sessionDirectory_.c_str(), 1);
+      }
+    }
   }
   scopeGuard() = std::make_unique<Tpetra::ScopeGuard>(argc, argv);
 }
 
-ParallelSession::~ParallelSession() { scopeGuard().reset(); }
+ParallelSession::~ParallelSession() {
+  scopeGuard().reset();  // MPI_Finalize
+  std::error_code ignored;
+  if (!sessionDirectory_.empty()) std::filesystem::remove_all(sessionDirectory_, ignored);
+}
 
 void abortAllRanks(int exitCode) {
   if (mpiActive()) MPI_Abort(MPI_COMM_WORLD, exitCode);

@@ -2,17 +2,22 @@
 // at the top of main() (it owns Tpetra::ScopeGuard); every solver object must die before it.
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace pipelay {
 
 class ParallelSession {
  public:
-  // Sets Open MPI's fast singleton start-up (see trilinos-debian.md) when not started by mpirun.
+  // Sets Open MPI's fast singleton start-up (see trilinos-debian.md) and a session directory of
+  // its own when not started by mpirun.
   ParallelSession(int* argc, char*** argv);
   ~ParallelSession();
   ParallelSession(const ParallelSession&) = delete;
   ParallelSession& operator=(const ParallelSession&) = delete;
+
+ private:
+  std::string sessionDirectory_;  // removed at the end; empty when Open MPI's own is used
 };
 
 int mpiRank();
