@@ -28,7 +28,7 @@ void Assembler::addBlock(int r, int k, const double* tangent, int ld) {
   const int first = g.rowStart[r], n = g.rowStart[r + 1] - first;
   Eigen::Map<RowMajor6d, 0, Eigen::OuterStride<>> J(
       jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first), Eigen::OuterStride<>(6 * n));
-  J += Eigen::Map<const Matrix6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
+  J += Eigen::Map<const RowMajor6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
 }
 
 void Assembler::finish() {
@@ -49,15 +49,20 @@ void Assembler::finish() {
 
 void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) {
   const int nodes[2] = {nodeA, nodeB};
+  // Row-major like the Jacobian's values: each block row is then six contiguous values on both
+  // sides (the column-major tangent would be read with a stride of 12).
+  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> K;
+  const bool withTangent = tangent && jacobian_;
+  if (withTangent) K = *tangent;
   for (int i = 0; i < 2; ++i) {
     const int r = map_.ownedIndex[nodes[i]];
     if (r < 0) continue;
     Eigen::Map<Vector6d>(residual_ + 6 * r) += residual.segment<6>(6 * i);
     scale_.forceSquared += residual.segment<6>(6 * i).squaredNorm();
-    if (!tangent || !jacobian_) continue;
+    if (!withTangent) continue;
     for (int j = 0; j < 2; ++j) {
       const int column = map_.overlapIndex[nodes[j]];
-      addBlock(r, map_.blockOf(r, column), tangent->data() + 6 * (12 * j + i), 12);
+      addBlock(r, map_.blockOf(r, column), K.data() + 6 * (12 * i + j), 12);
     }
   }
 }
@@ -69,7 +74,8 @@ void Assembler::addNode(int node, const Vector6d& residual, const Matrix6d* tang
   scale_.forceSquared += residual.squaredNorm();
   if (!tangent || !jacobian_) return;
   const int column = map_.overlapIndex[node];
-  addBlock(r, map_.blockOf(r, column), tangent->data(), 6);
+  const RowMajor6d K = *tangent;
+  addBlock(r, map_.blockOf(r, column), K.data(), 6);
 }
 
 void Assembler::addRoundOff(int node, double force) {

@@ -43,8 +43,8 @@ class Assembler : public ContributionSink {
 
  private:
   using RowMajor6d = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
-  // Adds the 6x6 block at `tangent` (column-major, leading dimension ld) into Jacobian block k of
-  // owned row r.
+  // Adds the 6x6 block at `tangent` (row-major, ld values from one row to the next) into Jacobian
+  // block k of owned row r.
   void addBlock(int r, int k, const double* tangent, int ld);
 
   const DofMap& map_;
