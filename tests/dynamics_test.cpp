@@ -328,6 +328,91 @@ stages:
   EXPECT_GT(heave, 0.2);
 }
 
+// The bottom end of a pipe hanging from a vessel, after 1 s of heave in a 3 m sea, on `elements`
+// elements; `steps`, `iterations`: the dynamic stage's accepted steps and their Newton iterations
+// (worst step); `offHangOff`: the top node's worst distance from the hang-off point.
+struct HangingRun {
+  Eigen::Vector3d hung, bottom;  // the bottom end at rest (after the static stage) and after 1 s
+  int steps = 0;
+  size_t iterations = 0;
+  double offHangOff = 0;
+};
+
+HangingRun hangFromVessel(int elements) {
+  const std::string text = R"(
+sections:
+  - {name: s, outer_diameter: 0.32385, wall_thickness: 0.0175, youngs_modulus: 207.0e9,
+     poisson_ratio: 0.3, density: 7700}
+lines:
+  - {name: pipe, section: s, start: [10, 2, -20], end: [10, 2, 0], elements: )" +
+                           std::to_string(elements) + R"(}
+environment: {water_depth: 100}
+modules:
+  beam: {}
+  gravity: {}
+  waves: {type: regular, height: 3.0, period: 7.0, direction: 30, ramp: 2}
+  vessel: {reference: [0, 0, 5], hang_off: [10, 2, 0], length: 120, beam: 25, draught: 7, kg: 8}
+stages:
+  - name: hang
+    load_steps: 2
+    boundary_conditions: [{node: pipe.end, follow_vessel: true}]
+  - name: heave
+    type: dynamic
+    duration: 1
+    time_step: 0.1
+    alpha: -0.3
+    boundary_conditions: [{node: pipe.end, follow_vessel: true}]
+)";
+  Scene scene = parseScene(text, "hang.yaml");
+  Model model = buildModel(scene);
+  Timers timers;
+  StageRunner runner(scene, model, timers);
+  Environment environment = scene.environment;
+  std::unique_ptr<Waves> waves;
+  std::unique_ptr<Vessel> vessel;
+  for (const auto& [name, parameters] : scene.modules) {
+    if (name == "waves") {
+      waves = std::make_unique<Waves>(parameters, environment);
+      environment.waves = &waves->field();
+    }
+    if (name == "vessel") vessel = std::make_unique<Vessel>(parameters, environment);
+  }
+  HangingRun run;
+  RunOptions options;
+  options.quiet = true;
+  options.onStep = [&](const Configuration& c) {
+    if (c.time <= 0) {
+      run.hung = c.position.front();
+      return;
+    }
+    ++run.steps;
+    run.offHangOff = std::max(run.offHangOff, (c.position.back() - vessel->hangOff(c.time)).norm());
+    run.bottom = c.position.front();
+  };
+  runner.run(options);
+  const std::vector<SolveReport>& reports = runner.solveReports();
+  for (size_t k = reports.size() - run.steps; k < reports.size(); ++k)
+    run.iterations = std::max(run.iterations, reports[k].iterations.size());
+  return run;
+}
+
+TEST(Dynamics, AFineMeshFollowsAVesselWithoutCuttingItsSteps) {
+  // 2 cm elements (12 EI / L^3 = 6e13 N/m) hanging from a vessel. The step's first iterate must
+  // not kink the pipe at the vessel: with the vessel node moved exactly and its neighbour by the
+  // Newmark extrapolation (which lags the vessel by O((gamma - 1/2) h^2 a), millimetres in this
+  // sea), the first residual was 1e10 N, Newton diverged and the steps were cut back to 0.025 s.
+  const HangingRun fine = hangFromVessel(1000);
+  EXPECT_EQ(fine.steps, 10);
+  EXPECT_LE(fine.iterations, 3u);
+  EXPECT_LT(fine.offHangOff, 1e-9);
+  // Reference: a 20-element mesh (1 m elements, 1e6 times less stiff against a kink), whose
+  // bottom end moves with the fine one's (0.2 mm apart); the sea moved it by 8 cm in the second.
+  const HangingRun coarse = hangFromVessel(20);
+  EXPECT_EQ(coarse.steps, 10);
+  EXPECT_LT((fine.bottom - coarse.bottom).norm(), 1e-3);
+  EXPECT_GT((fine.bottom - fine.hung).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace pipelay
 

@@ -459,12 +459,20 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     if (winch >= 0) setSegmentLength(winch, winchLength + payOut);
     problem_.setStep(configuration_, 1.0, constraintsAt(stageGoals, lambda, step.time, true),
                      loadsAt(loads_, target, lambda));
-    // Predictor: constant acceleration over the step.
+    // Predictor: constant acceleration over the step, for every DOF, prescribed ones included.
+    // Putting the prescribed increments in instead (the vessel's exact motion) would kink the
+    // start at the support: the node next to the vessel's is extrapolated with the same Newmark
+    // rates as the vessel's node, which lag the vessel's motion by O((gamma - 1/2) h^2 a), ~10 um
+    // per step in the ramped-in J-lay sea. Against the 12 EI / L^3 of a 2 cm element (6e13 N/m)
+    // that is 4e8 N at the first iterate, whose Newton step strains the top element so much that
+    // the 10^4-element J-lay took 4-5 iterations per step instead of 2-3 (and a 1000-element pipe
+    // hanging from a vessel in a 3 m sea cut its steps back again and again). Newton's first
+    // iteration meets the prescribed increments exactly and spreads the ~10 um over the pipe.
     std::vector<double> predictor(6 * model_.nodeCount());
     for (int n = 0; n < model_.nodeCount(); ++n)
       Eigen::Map<Vector6d>(predictor.data() + 6 * n) =
           h * configuration_.velocity[n] + 0.5 * h * h * configuration_.acceleration[n];
-    std::vector<double> x = problem_.initialIncrement(&predictor);
+    std::vector<double> x = problem_.initialIncrement(&predictor, true);
     SolveReport report = solver_->solve(x);
     timers_.add("solver linear", report.linearSolveSeconds);
     timers_.add("solver evaluate", report.evaluateSeconds);

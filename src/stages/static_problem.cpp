@@ -85,11 +85,13 @@ void StaticProblem::assembleStepEnd(const Configuration& trial, double* residual
   stepEndAssembler_.finish();
 }
 
-std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* predictor) const {
+std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* predictor,
+                                                    bool predictPrescribed) const {
   std::vector<double> x(kDofPerNode * map_.graph.ownedCount(), 0.0);
   if (!predictor) return x;
   for (int r = 0; r < map_.graph.ownedCount(); ++r)
     for (int i = 0; i < 6; ++i) x[6 * r + i] = (*predictor)[6 * map_.graph.ownedNodes[r] + i];
+  if (predictPrescribed) return x;
   for (const NodalConstraint& c : constraints_) {
     const int r = map_.ownedIndex[c.node];
     if (r < 0) continue;

@@ -103,7 +103,10 @@ class StaticProblem : public NonlinearProblem {
   // Newton's first iteration from the start then solves the tangent problem, whose solution
   // spreads a prescribed motion over the structure (a linear predictor, for where moving only the
   // prescribed DOF strains the elements next to them too much: see StageRunner::runStatic).
-  std::vector<double> initialIncrement(const std::vector<double>* predictor) const;
+  // predictPrescribed: the prescribed DOF keep the predictor's values too (their equations,
+  // "increment = prescribed value", are linear: Newton's first iteration meets them exactly).
+  std::vector<double> initialIncrement(const std::vector<double>* predictor,
+                                       bool predictPrescribed = false) const;
   // Why a converged state is not acceptable, from every module (empty when it is). Collective.
   std::string checkConverged(const Configuration& configuration) const;
   // start (+) increment for every node; increment holds 6 values per global node.
