@@ -7,6 +7,7 @@
 #include <random>
 
 #include "buoyancy/buoyancy.h"
+#include "buoyancy/buoyancy_reference.h"
 #include "io/scene_reader.h"
 #include "model/configuration.h"
 #include "scene_run.h"
@@ -144,6 +145,40 @@ TEST(Buoyancy, ForceWithoutTangentEqualsTheTangentEvaluationsForce) {
         EXPECT_LE((alone - withTangent).cwiseAbs().maxCoeff(),
                   1e-15 * withTangent.cwiseAbs().maxCoeff())
             << "z " << z[0] << " " << z[1];
+      }
+}
+
+TEST(Buoyancy, AnalyticTangentEqualsTheDualNumberOraclesAtRandomStates) {
+  // The analytic force and tangent (buoyancy.cpp) against the dual-number implementation
+  // (buoyancy_reference.cpp): the force bit for bit, the tangent to round-off, for every option,
+  // capped or open ends, with and without a rest length, under water, cut by the surface either
+  // way (and with a node on it), in air. And the module's use of linearity: the force and tangent
+  // of -q_b are exactly -F and -dF.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}, {0.0, -2}};
+  int trial = 0;
+  for (const auto& z : depths)
+    for (int options = 0; options < 16; ++options)
+      for (int ends = 0; ends < 4; ++ends) {
+        const BuoyancyOptions o{(options & 1) != 0, (options & 2) != 0, (options & 4) != 0,
+                                (options & 8) != 0};
+        const bool first = (ends & 1) != 0, last = (ends & 2) != 0;
+        const double rest = trial % 3 == 0 ? 0.0 : 8.5;
+        const std::string label = "trial " + std::to_string(trial++);
+        const Eigen::Vector3d x1(u(rng), u(rng), z[0]), x2(8 + u(rng), 2 * u(rng), z[1]);
+        const Eigen::Vector3d chord = (x2 - x1).normalized();
+        const Eigen::Vector3d a1 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        const Eigen::Vector3d a2 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        Matrix12d K, ref, negative;
+        const Vector12d F = elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, first, last, o, &K, rest);
+        EXPECT_EQ(F, elementBuoyancyReference(x1, x2, a1, a2, kQb, 0.0, first, last, o, &ref, rest))
+            << label;
+        EXPECT_EQ(F, elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, first, last, o, nullptr, rest)) << label;
+        EXPECT_LE((K - ref).cwiseAbs().maxCoeff(), 1e-13 * ref.cwiseAbs().maxCoeff()) << label;
+        EXPECT_EQ(elementBuoyancy(x1, x2, a1, a2, -kQb, 0.0, first, last, o, &negative, rest), -F)
+            << label;
+        EXPECT_EQ(negative, Matrix12d(-K)) << label;
       }
 }
 

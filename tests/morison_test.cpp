@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "hydrodynamics/morison.h"
+#include "hydrodynamics/morison_reference.h"
 
 namespace pipelay {
 namespace {
@@ -334,6 +335,68 @@ TEST(Morison, LoadWithoutDerivativesEqualsTheDerivativeEvaluationsLoad) {
       EXPECT_EQ(onlyKx, Kx);
       EXPECT_EQ(onlyKv, Kv);
     }
+}
+
+TEST(Morison, AnalyticDerivativesEqualTheDualNumberOraclesAtRandomStates) {
+  // The analytic load and derivatives (morison.cpp) against the dual-number implementation
+  // (morison_reference.cpp): the load bit for bit, the derivatives to round-off. Random elements
+  // and kinematics (gradients included) under water, cut by the surface either way, in air, with
+  // and without skin friction, and with zero relative velocity at one node or both.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto vector = [&](double scale) { return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng)); };
+  const auto water = [&] {
+    WaterKinematics w;
+    w.velocity = vector(1.0);
+    w.acceleration = vector(0.8);
+    for (int j = 0; j < 3; ++j) {
+      w.velocityGradient.col(j) = vector(0.1);
+      w.accelerationGradient.col(j) = vector(0.1);
+    }
+    return w;
+  };
+  const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}, {-1, 0.0}};
+  int trial = 0;
+  for (const auto& z : depths)
+    for (int still = 0; still < 3; ++still)  // 0: moving water; 1: v1 = v_w1; 2: both nodes
+      for (double ct : {0.0, 0.007}) {
+        const std::string label = "trial " + std::to_string(trial++);
+        const Eigen::Vector3d x1(10 * u(rng), 2 * u(rng), z[0]);
+        const Eigen::Vector3d x2 = x1 + Eigen::Vector3d(7 + u(rng), 2 * u(rng), z[1] - z[0]);
+        const WaterKinematics w1 = water(), w2 = water();
+        const Eigen::Vector3d v1 = still >= 1 ? w1.velocity : vector(0.5);
+        const Eigen::Vector3d v2 = still >= 2 ? w2.velocity : vector(0.5);
+        const MorisonCoefficients c = coefficients(1.1, 0.9, ct);
+        Matrix12d Kx, Kv, refKx, refKv;
+        const Vector12d F = elementMorison(x1, x2, v1, v2, w1, w2, c, 0.0, &Kx, &Kv);
+        const Vector12d ref = elementMorisonReference(x1, x2, v1, v2, w1, w2, c, 0.0, &refKx, &refKv);
+        EXPECT_EQ(F, ref) << label;
+        EXPECT_EQ(elementMorison(x1, x2, v1, v2, w1, w2, c, 0.0, nullptr, nullptr), ref) << label;
+        const double scaleX = refKx.cwiseAbs().maxCoeff(), scaleV = refKv.cwiseAbs().maxCoeff();
+        EXPECT_LE((Kx - refKx).cwiseAbs().maxCoeff(), 1e-13 * scaleX) << label;
+        EXPECT_LE((Kv - refKv).cwiseAbs().maxCoeff(), 1e-13 * scaleV) << label;
+        if (z[0] > 0 && z[1] > 0) {
+          EXPECT_EQ(Kx.norm() + Kv.norm(), 0.0) << label;
+        }
+        // The module's form: -F (exactly) and -(dF/dx + velocityFactor dF/dv).
+        const double velocityFactor = 13.7;
+        Matrix12d K;
+        EXPECT_EQ(elementMorisonResidual(x1, x2, v1, v2, w1, w2, c, 0.0, velocityFactor, &K), -F)
+            << label;
+        const Matrix12d expectedK = -(Kx + velocityFactor * Kv);
+        EXPECT_LE((K - expectedK).cwiseAbs().maxCoeff(), 1e-13 * expectedK.cwiseAbs().maxCoeff())
+            << label;
+        EXPECT_EQ(elementMorisonResidual(x1, x2, v1, v2, w1, w2, c, 0.0, velocityFactor, nullptr), -F)
+            << label;
+        const AddedMassBlocks M = elementAddedMassBlocks(x1, x2, c, 0.0);
+        const Matrix12d fullM = elementAddedMass(x1, x2, c, 0.0);
+        EXPECT_EQ(Eigen::Matrix3d(fullM.block<3, 3>(0, 0)), M.node1) << label;
+        EXPECT_EQ(Eigen::Matrix3d(fullM.block<3, 3>(6, 6)), M.node2) << label;
+        Matrix12d rest = fullM;
+        rest.block<3, 3>(0, 0).setZero();
+        rest.block<3, 3>(6, 6).setZero();
+        EXPECT_EQ(rest.norm(), 0.0) << label;
+      }
 }
 
 // ---- the water surface ----

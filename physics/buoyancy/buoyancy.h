@@ -49,7 +49,8 @@ struct BuoyancyOptions {
 // The buoyancy force (external, N and N m) on one element's nodes [F1 M1 F2 M2], and when dF is
 // given its derivative with respect to [du1 w1 du2 w2] (w: spins). qb: N/m; surface: z of the
 // water surface; firstIsEnd/lastIsEnd: the element's nodes are capped pipe ends; restLength: the
-// effective-tension model's reference length (0: the current one).
+// effective-tension model's reference length (0: the current one). The derivative is analytic
+// (buoyancy.cpp); buoyancy_reference.cpp, on dual numbers, is its oracle in the tests.
 Vector12d elementBuoyancy(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                           const Eigen::Vector3d& axis1, const Eigen::Vector3d& axis2, double qb,
                           double surface, bool firstIsEnd, bool lastIsEnd,

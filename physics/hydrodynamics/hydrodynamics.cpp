@@ -128,22 +128,15 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
     // The water surface over the element's middle: the wave's, or still water.
     const Eigen::Vector3d middle = 0.5 * (x1 + x2);
     const double surface = surfaceOverElement(c, e, middle);
-    Matrix12d dFdx, dFdv;
-    const Vector12d F = elementMorison(
+    Matrix12d K;
+    const Vector12d residual = elementMorisonResidual(
         x1, x2, c.configuration.velocity[a].head<3>(), c.configuration.velocity[b].head<3>(),
-        waterOf(a), waterOf(b), k, surface, tangent ? &dFdx : nullptr,
-        tangent ? &dFdv : nullptr);
-    const Vector12d residual = -F;  // the residual carries -F_ext
-    if (tangent) {
-      const Matrix12d K = -(dFdx + c.velocityFactor * dFdv);
-      sink.addPair(a, b, residual, &K);
-    } else {
-      sink.addPair(a, b, residual, nullptr);
-    }
+        waterOf(a), waterOf(b), k, surface, c.velocityFactor, tangent ? &K : nullptr);
+    sink.addPair(a, b, residual, tangent ? &K : nullptr);
     if (addedMass_ > 0) {
-      const Matrix12d M = elementAddedMass(x1, x2, k, surface);
-      sink.addNodeMass(a, M.block<3, 3>(0, 0));
-      sink.addNodeMass(b, M.block<3, 3>(6, 6));
+      const AddedMassBlocks M = elementAddedMassBlocks(x1, x2, k, surface);
+      sink.addNodeMass(a, M.node1);
+      sink.addNodeMass(b, M.node2);
     }
   }
 }

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dual.h"
 #include "submersion.h"
 
 namespace pipelay {
@@ -14,94 +13,156 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Variables of the duals: x1 (0-2), x2 (3-5), v1 (6-8), v2 (9-11); with N = 0 there are none
-// (values alone, for the load without its derivatives).
-constexpr int kX1 = 0, kX2 = 3, kV1 = 6, kV2 = 9;
-
-template <int N>
-Dual<N> absD(const Dual<N>& a) { return a.v < 0 ? -a : a; }
-
-// |a| as a dual; at a = 0 the value and the gradient are 0, the derivative of |a| a there.
-template <int N>
-Dual<N> normD(const DualVector3<N>& a) {
-  const Dual<N> n2 = dot(a, a);
-  return n2.v > 0 ? sqrt(n2) : Dual<N>(0.0);
+// Sums in index order, as the dual-number oracle (morison_reference.cpp) forms them: the loads'
+// values agree with it bit for bit, so replacing it changed no result.
+double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+// ~v: ~v w = v x w.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
 }
 
-// value + G (x - x0), x the position variables at offset: the kinematics at a moved node.
-template <int N>
-DualVector3<N> affine(const Eigen::Vector3d& value, const Eigen::Matrix3d& G, int offset) {
-  DualVector3<N> r(value);
-  if constexpr (N > 0)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) r.c[i].g[offset + j] = G(i, j);
+// ~v M, column by column (cheaper than the product with skew(v)).
+Eigen::Matrix3d crossColumns(const Eigen::Vector3d& v, const Eigen::Matrix3d& M) {
+  Eigen::Matrix3d r;
+  for (int j = 0; j < 3; ++j) r.col(j) = cross3(v, M.col(j));
   return r;
 }
 
-// q of the header, on duals.
-template <int N>
-DualVector3<N> loadPerLength(const DualVector3<N>& e1, const DualVector3<N>& vr,
-                             const DualVector3<N>& aw, const MorisonCoefficients& c) {
-  using D = Dual<N>;
-  using DV = DualVector3<N>;
+// q of the header at one node and, when asked, its derivatives: dVr = dq/dv_r, and dChord =
+// dq/dc through the axis alone (e1 = c / |c|, c the chord). With n = v_rn, r = |n|, v_t = v_r.e1,
+// a_t = a_w.e1, P = I - e1 e1^T and de1 = (P / L) dc:
+//   d(|n| n) = (r P + n n^T / r) dn  on normal dn (0 at n = 0: |n| n is C^1 there),
+//   dn = P dv_r - (v_t I + e1 v_r^T) de1,   d(a_wn) = P da_w - (a_t I + e1 a_w^T) de1,
+//   d(|v_t| v_t e1) = 2 |v_t| e1 (e1^T dv_r + v_r^T de1) + |v_t| v_t de1,
+// and since e1^T P = 0 and P n = n, the axis terms times P / L collapse to
+//   dChord = -[(k_a a_t - k_t |v_t| v_t) P + v_t D + e1 (k_a a_wn + (k_d r - 2 k_t |v_t|) n)^T] / L
+// with D = k_d (r P + n n^T / r) the normal drag's damping.
+struct NodeLoad {
+  Eigen::Vector3d q;
+  Eigen::Matrix3d dVr, dChord;
+};
+
+template <bool kDerivatives>
+NodeLoad nodeLoad(const Eigen::Vector3d& e1, const Eigen::Vector3d& vr, const Eigen::Vector3d& aw,
+                  const MorisonCoefficients& c, const Eigen::Matrix3d& P, double L) {
   const double rho = c.waterDensity, Dia = c.diameter, A = c.area();
-  const D vt = dot(vr, e1);
-  const DV vrn = vr - vt * e1;
-  DV q = (0.5 * rho * c.dragNormal * Dia * normD(vrn)) * vrn;
-  if (c.dragTangential != 0)
-    q += (0.5 * rho * c.dragTangential * kPi * Dia * absD(vt) * vt) * e1;
-  const DV awn = aw - dot(aw, e1) * e1;
-  return q + (rho * (1.0 + c.addedMass) * A) * awn;
+  const double kd = 0.5 * rho * c.dragNormal * Dia, ka = rho * (1.0 + c.addedMass) * A;
+  const double vt = dot3(vr, e1);
+  const Eigen::Vector3d vrn = vr - vt * e1;
+  const double n2 = dot3(vrn, vrn), r = n2 > 0 ? std::sqrt(n2) : 0.0;
+  NodeLoad l;
+  l.q = (kd * r) * vrn;
+  const double kt = 0.5 * rho * c.dragTangential * kPi * Dia;
+  if (c.dragTangential != 0) l.q += (kt * std::abs(vt) * vt) * e1;
+  const double at = dot3(aw, e1);
+  const Eigen::Vector3d awn = aw - at * e1;
+  l.q = l.q + ka * awn;
+  if constexpr (kDerivatives) {
+    if (r > 0)
+      l.dVr = (kd * r) * P + (kd / r) * vrn * vrn.transpose();
+    else
+      l.dVr.setZero();
+    const double ktv = kt * std::abs(vt);  // 0 without skin friction
+    const double toChord = -1.0 / L;
+    l.dChord = ((ka * at - ktv * vt) * toChord) * P + (vt * toChord) * l.dVr;
+    l.dChord += e1 * ((ka * toChord) * awn + ((kd * r - 2 * ktv) * toChord) * vrn).transpose();
+    if (c.dragTangential != 0) l.dVr += (2 * ktv) * e1 * e1.transpose();
+  }
+  return l;
 }
 
-// elementMorison on duals of N = 12 variables (the derivatives) or N = 0 (the load alone).
-template <int N>
-Vector12d morison(const Eigen::Vector3d& x1In, const Eigen::Vector3d& x2In,
-                  const Eigen::Vector3d& v1In, const Eigen::Vector3d& v2In,
-                  const WaterKinematics& w1, const WaterKinematics& w2,
-                  const MorisonCoefficients& c, double surface, Matrix12d* dFdx,
-                  Matrix12d* dFdv) {
-  using D = Dual<N>;
-  using DV = DualVector3<N>;
-  const DV x1 = DV::perturbed(x1In, kX1), x2 = DV::perturbed(x2In, kX2);
-  const DV v1 = DV::perturbed(v1In, kV1), v2 = DV::perturbed(v2In, kV2);
-  const D h1 = surface - x1.c[2], h2 = surface - x2.c[2];
-  const SubmersionFactors<N> f = submersionFactors(h1, h2);
-
-  DV F[4];
-  if (f.b1.v != 0 || f.b2.v != 0) {  // some of it is wet
-    const DV chord = x2 - x1;
-    const D L = sqrt(dot(chord, chord));
-    const DV e1 = (D(1.0) / L) * chord;
-    const DV q1 = loadPerLength(e1, affine<N>(w1.velocity, w1.velocityGradient, kX1) - v1,
-                                affine<N>(w1.acceleration, w1.accelerationGradient, kX1), c);
-    const DV q2 = loadPerLength(e1, affine<N>(w2.velocity, w2.velocityGradient, kX2) - v2,
-                                affine<N>(w2.acceleration, w2.accelerationGradient, kX2), c);
-    const DV moment = cross(e1, 0.5 * (q1 + q2));
-    F[0] = (f.b1 * L) * q1;
-    F[1] = (f.bm1 * L * L) * moment;
-    F[2] = (f.b2 * L) * q2;
-    F[3] = (f.bm2 * L * L) * moment;
+// elementMorison, the scheme of the header: returns F and, when kDerivatives, writes
+// T = dF/dx + velocityFactor dF/dv over [du1 w1 du2 w2] (the spin columns zero) and, when dFdv
+// is given, dF/dv alone. With c = x2 - x1, de1 = (P / L) dc, dL = e1^T dc,
+// db/dx_j = -(db/dh_j) k^T:
+//   dF_i  = q_i (L db_i + b_i dL) + b_i L dq_i,
+//   dM_i  = m (L^2 dbm_i + 2 bm_i L dL) + bm_i L^2 (-~qbar de1 + ~e1 dqbar),  m = e1 x qbar,
+//   dq_i  = dChord_i dc + dVr_i (G_v,i dx_i - dv_i) + k_a P G_a,i dx_i,
+// where ~qbar P / L = (~qbar + m e1^T) / L.
+// Flattened: at -O2 g++ calls Eigen's loops over these 3x3 matrices out of line otherwise
+// (7 % more instructions with the derivatives, 20 % without).
+template <bool kDerivatives>
+[[gnu::flatten]] Vector12d morison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                   const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
+                                   const WaterKinematics& w1, const WaterKinematics& w2,
+                                   const MorisonCoefficients& c, double surface,
+                                   double velocityFactor, Matrix12d* T, Matrix12d* dFdv) {
+  Vector12d F = Vector12d::Zero();
+  if constexpr (kDerivatives)
+    if (dFdv) dFdv->setZero();
+  const SubmersionSlopes f = submersionSlopes(surface - x1.z(), surface - x2.z());
+  if (f.b1 == 0 && f.b2 == 0) {  // all dry
+    if constexpr (kDerivatives) T->setZero();
+    return F;
   }
-
-  Vector12d out;
-  if constexpr (N > 0) {
-    dFdx->setZero();
-    dFdv->setZero();
+  const Eigen::Vector3d chord = x2 - x1;
+  const double L = std::sqrt(dot3(chord, chord));
+  const Eigen::Vector3d e1 = (1.0 / L) * chord;
+  Eigen::Matrix3d P;
+  if constexpr (kDerivatives) P = Eigen::Matrix3d::Identity() - e1 * e1.transpose();
+  const NodeLoad n[2] = {nodeLoad<kDerivatives>(e1, w1.velocity - v1, w1.acceleration, c, P, L),
+                         nodeLoad<kDerivatives>(e1, w2.velocity - v2, w2.acceleration, c, P, L)};
+  const Eigen::Vector3d qbar = 0.5 * (n[0].q + n[1].q);
+  const Eigen::Vector3d moment = cross3(e1, qbar);
+  const double b[2] = {f.b1, f.b2}, bm[2] = {f.bm1, f.bm2};
+  for (int i = 0; i < 2; ++i) {
+    F.segment<3>(6 * i) = (b[i] * L) * n[i].q;
+    F.segment<3>(6 * i + 3) = (bm[i] * L * L) * moment;
   }
-  for (int b = 0; b < 4; ++b)
-    for (int i = 0; i < 3; ++i) {
-      const int row = 3 * b + i;
-      const D& Fi = F[b].c[i];
-      out[row] = Fi.v;
-      if constexpr (N > 0) {
-        dFdx->template block<1, 3>(row, 0) = Fi.g.template segment<3>(kX1).transpose();
-        dFdx->template block<1, 3>(row, 6) = Fi.g.template segment<3>(kX2).transpose();
-        dFdv->template block<1, 3>(row, 0) = Fi.g.template segment<3>(kV1).transpose();
-        dFdv->template block<1, 3>(row, 6) = Fi.g.template segment<3>(kV2).transpose();
-      }
+  if constexpr (!kDerivatives) return F;
+
+  // The spin columns are zero; the translation columns are all written below.
+  T->middleCols<3>(3).setZero();
+  T->middleCols<3>(9).setZero();
+
+  const double* db[2] = {f.db1, f.db2};
+  const double* dbm[2] = {f.dbm1, f.dbm2};
+  const WaterKinematics* water[2] = {&w1, &w2};
+  const double ka = c.waterDensity * (1.0 + c.addedMass) * c.area();
+  // dq_i/dx_j + velocityFactor dq_i/dv_j = sign_j dChord_i + [i = j] viaWater_i.
+  Eigen::Matrix3d viaWater[2];
+  for (int i = 0; i < 2; ++i) {
+    // dVr (G_v - velocityFactor I) + k_a P G_a, in steps (cheaper than as one expression).
+    const Eigen::Matrix3d& Ga = water[i]->accelerationGradient;
+    const Eigen::RowVector3d axialGa = e1.transpose() * Ga;
+    Eigen::Matrix3d& w = viaWater[i];
+    Eigen::Matrix3d Gv = water[i]->velocityGradient;
+    Gv.diagonal().array() -= velocityFactor;
+    w.noalias() = n[i].dVr * Gv;
+    w += ka * Ga;
+    w -= (ka * e1) * axialGa;
+  }
+  // d(moment)/dc: through the axis, -~qbar P / L, and through qbar, ~e1 (dChord_1 + dChord_2) / 2.
+  const Eigen::Matrix3d momentViaChord =
+      crossColumns(e1, 0.5 * (n[0].dChord + n[1].dChord)) - (skew(qbar) + moment * e1.transpose()) / L;
+  for (int j = 0; j < 2; ++j) {
+    const double sign = j == 0 ? -1.0 : 1.0;  // dc/dx_j
+    const Eigen::Matrix3d dMoment = sign * momentViaChord + crossColumns(e1, 0.5 * viaWater[j]);
+    for (int i = 0; i < 2; ++i) {
+      // d(b_i L)/dx_j and d(bm_i L^2)/dx_j as rows.
+      Eigen::RowVector3d dbL = (b[i] * sign) * e1.transpose();
+      dbL.z() -= L * db[i][j];
+      Eigen::RowVector3d dbmL2 = (2 * bm[i] * L * sign) * e1.transpose();
+      dbmL2.z() -= L * L * dbm[i][j];
+      auto force = T->block<3, 3>(6 * i, 6 * j);
+      force = n[i].q * dbL + (sign * b[i] * L) * n[i].dChord;
+      if (i == j) force += (b[i] * L) * viaWater[i];
+      T->block<3, 3>(6 * i + 3, 6 * j) = moment * dbmL2 + (bm[i] * L * L) * dMoment;
     }
-  return out;
+    if (dFdv) {
+      const Eigen::Matrix3d dMomentdV = crossColumns(e1, -0.5 * n[j].dVr);
+      dFdv->block<3, 3>(6 * j, 6 * j) = -(b[j] * L) * n[j].dVr;
+      for (int i = 0; i < 2; ++i) dFdv->block<3, 3>(6 * i + 3, 6 * j) = (bm[i] * L * L) * dMomentdV;
+    }
+  }
+  return F;
 }
 
 }  // namespace
@@ -110,8 +171,7 @@ double MorisonCoefficients::area() const { return 0.25 * kPi * diameter * diamet
 
 Eigen::Vector3d morisonLoadPerLength(const Eigen::Vector3d& e1, const Eigen::Vector3d& vRelative,
                                      const Eigen::Vector3d& aWater, const MorisonCoefficients& c) {
-  using DV = DualVector3<0>;
-  return loadPerLength(DV(e1), DV(vRelative), DV(aWater), c).value();
+  return nodeLoad<false>(e1, vRelative, aWater, c, Eigen::Matrix3d(), 1.0).q;
 }
 
 Vector12d elementMorison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
@@ -119,26 +179,43 @@ Vector12d elementMorison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                          const WaterKinematics& water1, const WaterKinematics& water2,
                          const MorisonCoefficients& c, double surface, Matrix12d* dFdx,
                          Matrix12d* dFdv) {
-  if (!dFdx && !dFdv) return morison<0>(x1, x2, v1, v2, water1, water2, c, surface, nullptr, nullptr);
-  // One of the two asked for: both are computed, the other into a scratch matrix.
-  Matrix12d scratch;
-  return morison<12>(x1, x2, v1, v2, water1, water2, c, surface, dFdx ? dFdx : &scratch,
-                     dFdv ? dFdv : &scratch);
+  if (!dFdx && !dFdv) return morison<false>(x1, x2, v1, v2, water1, water2, c, surface, 0, nullptr, nullptr);
+  Matrix12d scratch;  // dF/dx when only dF/dv is asked for
+  return morison<true>(x1, x2, v1, v2, water1, water2, c, surface, 0.0, dFdx ? dFdx : &scratch,
+                       dFdv);
 }
 
-Matrix12d elementAddedMass(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                           const MorisonCoefficients& c, double surface) {
-  Matrix12d M = Matrix12d::Zero();
-  const SubmersionFactors<0> f =
-      submersionFactors(Dual<0>(surface - x1.z()), Dual<0>(surface - x2.z()));
-  if (f.b1.v == 0 && f.b2.v == 0) return M;
+Vector12d elementMorisonResidual(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                 const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
+                                 const WaterKinematics& water1, const WaterKinematics& water2,
+                                 const MorisonCoefficients& c, double surface,
+                                 double velocityFactor, Matrix12d* K) {
+  // The load and its derivatives are linear in the water's density, every term a product with it:
+  // those of -rho are -F and -dF exactly (negating a factor commutes with rounding).
+  MorisonCoefficients negated = c;
+  negated.waterDensity = -c.waterDensity;
+  if (!K) return morison<false>(x1, x2, v1, v2, water1, water2, negated, surface, 0, nullptr, nullptr);
+  return morison<true>(x1, x2, v1, v2, water1, water2, negated, surface, velocityFactor, K, nullptr);
+}
+
+AddedMassBlocks elementAddedMassBlocks(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                       const MorisonCoefficients& c, double surface) {
+  const SubmersionSlopes f = submersionSlopes(surface - x1.z(), surface - x2.z());
+  if (f.b1 == 0 && f.b2 == 0) return {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
   const Eigen::Vector3d chord = x2 - x1;
   const double L = chord.norm();
   const Eigen::Vector3d e1 = chord / L;
   const Eigen::Matrix3d normal = Eigen::Matrix3d::Identity() - e1 * e1.transpose();
   const double m = c.waterDensity * c.addedMass * c.area() * L;
-  M.block<3, 3>(0, 0) = m * f.b1.v * normal;
-  M.block<3, 3>(6, 6) = m * f.b2.v * normal;
+  return {m * f.b1 * normal, m * f.b2 * normal};
+}
+
+Matrix12d elementAddedMass(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                           const MorisonCoefficients& c, double surface) {
+  const AddedMassBlocks blocks = elementAddedMassBlocks(x1, x2, c, surface);
+  Matrix12d M = Matrix12d::Zero();
+  M.block<3, 3>(0, 0) = blocks.node1;
+  M.block<3, 3>(6, 6) = blocks.node2;
   return M;
 }
 

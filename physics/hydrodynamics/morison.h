@@ -33,7 +33,8 @@
 // is not used. Both nodes dry: zero. The dry node's q enters with weight hbar^2/2, so the caller
 // passes kinematics for it too (e.g. the wave field clamped at, or stretched to, the surface).
 //
-// Derivatives (exact, forward-mode duals of dual.h): the loads depend on the node positions
+// Derivatives (exact, analytic: morison.cpp derives them; morison_reference.cpp, on the dual
+// numbers of dual.h, is the oracle tests/morison_test.cpp compares them with): the loads depend on the node positions
 // (through e1, L, the wet fraction, and the water kinematics' spatial gradients when given) and on
 // the node velocities (the drag damping, including the linearisation of |v_rn| and |v_rt|); the
 // nodal triads do not enter, so the rotation/spin columns of both 12x12 matrices are zero. |v|v is
@@ -84,6 +85,15 @@ Vector12d elementMorison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                          const MorisonCoefficients& c, double surface, Matrix12d* dFdx,
                          Matrix12d* dFdv);
 
+// What a residual carrying -F_ext takes from the load: returns -F (elementMorison's F) and, when K
+// is given, K = -(dFdx + velocityFactor dFdv), velocityFactor the time integrator's
+// d(velocity)/d(position). One matrix instead of two: what the hydrodynamics module assembles.
+Vector12d elementMorisonResidual(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                 const Eigen::Vector3d& v1, const Eigen::Vector3d& v2,
+                                 const WaterKinematics& water1, const WaterKinematics& water2,
+                                 const MorisonCoefficients& c, double surface,
+                                 double velocityFactor, Matrix12d* K);
+
 // The element's lumped added-mass matrix (kg), acting on the nodal accelerations [a1 alpha1 a2
 // alpha2]: rho C_a A L b_i (I - e1 e1^T) on node i's translational block (b_i the submersion factors
 // above: 1/2 each when fully wet), zero elsewhere. Rotational added inertia (and the moments of the
@@ -91,6 +101,12 @@ Vector12d elementMorison(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
 // not differentiated here.
 Matrix12d elementAddedMass(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                            const MorisonCoefficients& c, double surface);
+// Its only nonzero blocks: node 1's and node 2's translational ones.
+struct AddedMassBlocks {
+  Eigen::Matrix3d node1, node2;
+};
+AddedMassBlocks elementAddedMassBlocks(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                                       const MorisonCoefficients& c, double surface);
 
 // A current profile: horizontal speed and direction against depth below the surface, linearly
 // interpolated between the given points (speed and direction separately; direction in radians
