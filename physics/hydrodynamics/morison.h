@@ -34,12 +34,13 @@
 // passes kinematics for it too (e.g. the wave field clamped at, or stretched to, the surface).
 //
 // Derivatives (exact, analytic: morison.cpp derives them; morison_reference.cpp, on the dual
-// numbers of dual.h, is the oracle tests/morison_test.cpp compares them with): the loads depend on the node positions
-// (through e1, L, the wet fraction, and the water kinematics' spatial gradients when given) and on
-// the node velocities (the drag damping, including the linearisation of |v_rn| and |v_rt|); the
-// nodal triads do not enter, so the rotation/spin columns of both 12x12 matrices are zero. |v|v is
-// C^1 everywhere (derivative 0 at v = 0, which is what the code returns), but its second derivative
-// jumps at v = 0: finite-difference checks must stay farther from v = 0 than their step.
+// numbers of dual.h, is the oracle tests/morison_test.cpp compares them with): the loads depend on
+// the node positions (through e1, L, the wet fraction, and the water kinematics' spatial gradients
+// when given) and on the node velocities (the drag damping, including the linearisation of |v_rn|
+// and |v_rt|); the nodal triads do not enter, so the rotation/spin columns of both 12x12 matrices
+// are zero. |v|v is C^1 everywhere (derivative 0 at v = 0, which is what the code returns), but its
+// second derivative jumps at v = 0: finite-difference checks must stay farther from v = 0 than
+// their step.
 #pragma once
 
 #include <Eigen/Dense>
