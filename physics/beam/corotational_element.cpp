@@ -49,6 +49,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "vector3.h"
+
 namespace pipelay {
 
 namespace {
@@ -68,13 +70,6 @@ inline void addCrossMatrix(const Vector3d& v, Block&& m) {
   m(1, 2) -= v.x();
   m(2, 0) -= v.y();
   m(2, 1) += v.x();
-}
-
-// ~w X: w crossed into every column of X.
-inline Matrix3d crossColumns(const Vector3d& w, const Matrix3d& X) {
-  Matrix3d r;
-  for (int j = 0; j < 3; ++j) r.col(j) = w.cross(X.col(j));
-  return r;
 }
 
 // X ~w: every row of X crossed with w.

@@ -4,26 +4,12 @@
 #include <cmath>
 
 #include "submersion.h"
+#include "vector3.h"
 #include "waves/wave_field.h"
 
 namespace pipelay {
 
 namespace {
-
-// Sums in index order, as the dual-number oracle (buoyancy_reference.cpp) forms them: the forces
-// agree with it bit for bit, so replacing it changed no result.
-double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-// ~v: ~v w = v x w.
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
 
 // Block (b, j) of the 12x12 derivative: force/moment block b = 0..3 of [F1 M1 F2 M2], variable
 // block j = 0..3 of [du1 w1 du2 w2].

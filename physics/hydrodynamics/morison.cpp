@@ -6,34 +6,13 @@
 #include <utility>
 
 #include "submersion.h"
+#include "vector3.h"
 
 namespace pipelay {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Sums in index order, as the dual-number oracle (morison_reference.cpp) forms them: the loads'
-// values agree with it bit for bit, so replacing it changed no result.
-double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-// ~v: ~v w = v x w.
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-// ~v M, column by column (cheaper than the product with skew(v)).
-Eigen::Matrix3d crossColumns(const Eigen::Vector3d& v, const Eigen::Matrix3d& M) {
-  Eigen::Matrix3d r;
-  for (int j = 0; j < 3; ++j) r.col(j) = cross3(v, M.col(j));
-  return r;
-}
 
 // q of the header at one node and, when asked, its derivatives: dVr = dq/dv_r, and dChord =
 // dq/dc through the axis alone (e1 = c / |c|, c the chord). With n = v_rn, r = |n|, v_t = v_r.e1,

@@ -1,0 +1,26 @@
+// Dot and cross products of 3-vectors written out in index order, and ~v M column by column, for
+// the element loads' hand-derived tangents. Index order because the loads' dual-number oracles
+// (buoyancy_reference.cpp, morison_reference.cpp) sum in it: the forces then agree with them bit
+// for bit. Eigen's cross product is the same expression; its dot product may sum in another order.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace pipelay {
+
+inline double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+inline Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// ~v M: v crossed into every column of M (cheaper than the product with skew(v)).
+inline Eigen::Matrix3d crossColumns(const Eigen::Vector3d& v, const Eigen::Matrix3d& M) {
+  Eigen::Matrix3d r;
+  for (int j = 0; j < 3; ++j) r.col(j) = cross3(v, M.col(j));
+  return r;
+}
+
+}  // namespace pipelay
