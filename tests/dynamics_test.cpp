@@ -262,6 +262,29 @@ TEST(Dynamics, SwingingPipeLosesEnergyWithNegativeAlpha) {
 namespace pipelay {
 namespace {
 
+// A scene's sea and vessel, built apart from its run: where the hang-off point independently is.
+// Not movable: the vessel keeps the environment, which points at the sea.
+class IndependentVessel {
+ public:
+  explicit IndependentVessel(const Scene& scene) : environment_(scene.environment) {
+    for (const auto& [name, parameters] : scene.modules) {
+      if (name == "waves") {
+        waves_ = std::make_unique<Waves>(parameters, environment_);
+        environment_.waves = &waves_->field();
+      }
+      if (name == "vessel") vessel_ = std::make_unique<Vessel>(parameters, environment_);
+    }
+  }
+  IndependentVessel(const IndependentVessel&) = delete;
+  IndependentVessel& operator=(const IndependentVessel&) = delete;
+  const Vessel& vessel() const { return *vessel_; }
+
+ private:
+  Environment environment_;
+  std::unique_ptr<Waves> waves_;
+  std::unique_ptr<Vessel> vessel_;
+};
+
 TEST(Dynamics, VesselFollowingEndStaysOnTheHangOffPoint) {
   // A short pipe hanging from a box-hull vessel in a regular wave, with drag and added mass: the
   // top node must sit on the hang-off point at every step, and the run must stay finite.
@@ -296,16 +319,8 @@ stages:
   Timers timers;
   StageRunner runner(scene, model, timers);
   // The same sea and vessel, built independently, say where the hang-off point is.
-  Environment environment = scene.environment;
-  std::unique_ptr<Waves> waves;
-  std::unique_ptr<Vessel> vessel;
-  for (const auto& [name, parameters] : scene.modules) {
-    if (name == "waves") {
-      waves = std::make_unique<Waves>(parameters, environment);
-      environment.waves = &waves->field();
-    }
-    if (name == "vessel") vessel = std::make_unique<Vessel>(parameters, environment);
-  }
+  const IndependentVessel independent(scene);
+  const Vessel& vessel = independent.vessel();
   int steps = 0;
   double worst = 0;
   bool finite = true;
@@ -315,7 +330,7 @@ stages:
     if (c.time <= 0) return;
     ++steps;
     for (const Eigen::Vector3d& x : c.position) finite = finite && x.allFinite();
-    worst = std::max(worst, (c.position.back() - vessel->hangOff(c.time)).norm());
+    worst = std::max(worst, (c.position.back() - vessel.hangOff(c.time)).norm());
   };
   runner.run(options);
   EXPECT_EQ(steps, 80);
@@ -324,7 +339,7 @@ stages:
   // The vessel does move the top: a regular 2 m wave heaves a box hull by a good part of a metre.
   double heave = 0;
   for (double t = 0; t < 16; t += 0.5)
-    heave = std::max(heave, std::abs(vessel->hangOff(t).z() - vessel->hangOff(0).z()));
+    heave = std::max(heave, std::abs(vessel.hangOff(t).z() - vessel.hangOff(0).z()));
   EXPECT_GT(heave, 0.2);
 }
 
@@ -367,16 +382,8 @@ stages:
   Model model = buildModel(scene);
   Timers timers;
   StageRunner runner(scene, model, timers);
-  Environment environment = scene.environment;
-  std::unique_ptr<Waves> waves;
-  std::unique_ptr<Vessel> vessel;
-  for (const auto& [name, parameters] : scene.modules) {
-    if (name == "waves") {
-      waves = std::make_unique<Waves>(parameters, environment);
-      environment.waves = &waves->field();
-    }
-    if (name == "vessel") vessel = std::make_unique<Vessel>(parameters, environment);
-  }
+  const IndependentVessel independent(scene);
+  const Vessel& vessel = independent.vessel();
   HangingRun run;
   RunOptions options;
   options.quiet = true;
@@ -386,7 +393,7 @@ stages:
       return;
     }
     ++run.steps;
-    run.offHangOff = std::max(run.offHangOff, (c.position.back() - vessel->hangOff(c.time)).norm());
+    run.offHangOff = std::max(run.offHangOff, (c.position.back() - vessel.hangOff(c.time)).norm());
     run.bottom = c.position.front();
   };
   runner.run(options);
