@@ -14,6 +14,7 @@ find_package(yaml-cpp REQUIRED)
 set(HDF5_PREFER_PARALLEL ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 find_package(Trilinos 13.2 REQUIRED COMPONENTS NOX Belos Tpetra Stratimikos Thyra
              ThyraTpetraAdapters Ifpack2 Amesos2 Teuchos)
 
@@ -28,7 +29,7 @@ file(GLOB PIPELAY_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(pipelay_core STATIC ${PIPELAY_CORE_SOURCES})
 target_include_directories(pipelay_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/physics)
-target_link_libraries(pipelay_core PUBLIC Eigen3::Eigen yaml-cpp HDF5::HDF5 MPI::MPI_CXX)
+target_link_libraries(pipelay_core PUBLIC Eigen3::Eigen yaml-cpp HDF5::HDF5 MPI::MPI_CXX Threads::Threads)
 # The stage drivers call the solver through its Trilinos-free header (nox_solver.h).
 target_link_libraries(pipelay_core PUBLIC pipelay_solver)
 target_compile_options(pipelay_core PRIVATE ${PIPELAY_WARNINGS})

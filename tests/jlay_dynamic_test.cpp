@@ -20,11 +20,11 @@ struct LayRun {
   std::vector<Eigen::Vector3d> reference;
 };
 
-LayRun run(const std::string& text) {
+LayRun run(const std::string& text, int threads = 1) {
   const Scene scene = parseScene(text, kScene);
   const Model model = buildModel(scene);
   Timers timers;
-  StageRunner runner(scene, model, timers);
+  StageRunner runner(scene, model, timers, threads);
   LayRun out;
   RunOptions options;
   options.quiet = true;
@@ -35,6 +35,22 @@ LayRun run(const std::string& text) {
   out.reports = runner.solveReports();
   out.reference = model.referencePosition;
   return out;
+}
+
+TEST(JLayDynamic, TwoThreadsGiveTheSameStatesBitForBit) {
+  // The beam's share and the other modules' are summed in the same order on one thread and on two
+  // (StaticProblem), so every state must be equal to the last bit: 5 s of lay, with the seabed's
+  // step-end part, Morison, buoyancy in waves, and the vessel.
+  const std::string text = replaced(fileText(kScene), "duration: 180", "duration: 5");
+  const LayRun one = run(text, 1), two = run(text, 2);
+  ASSERT_EQ(one.states.size(), 50u);
+  ASSERT_EQ(two.states.size(), one.states.size());
+  for (size_t k = 0; k < one.states.size(); ++k)
+    for (size_t n = 0; n < one.reference.size(); ++n) {
+      ASSERT_EQ(one.states[k].position[n], two.states[k].position[n]) << "step " << k << " node " << n;
+      ASSERT_EQ(one.states[k].rotation[n].coeffs(), two.states[k].rotation[n].coeffs())
+          << "step " << k << " node " << n;
+    }
 }
 
 TEST(JLayDynamic, SeaFromTheMirrorHeadingMirrorsTheLateralMotion) {

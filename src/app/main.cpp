@@ -1,6 +1,6 @@
 // pipelay: statics (and, later, dynamics) of an offshore pipeline from the vessel to the seabed.
 //
-//   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]   run a scene
+//   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet] [--cores N]   run a scene
 //           [--restart CHECKPOINT [--from-stage NAME]]        ... resumed from a checkpoint
 //   pipelay --check SCENE.yaml                               validate a scene without solving
 //   pipelay --help                                           options and the scene format
@@ -8,6 +8,8 @@
 // Steps: 1. read and validate the scene (every problem reported, nothing solved on bad input);
 // 2. build the model and only the physics modules the scene names; 3. run the stages in order;
 // 4. print the summary ("label: value unit" per line) and where the time went.
+#include <sched.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -25,7 +27,7 @@
 namespace {
 
 const char* kUsage =
-    "usage: pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]\n"
+    "usage: pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet] [--cores N]\n"
     "               [--restart CHECKPOINT [--from-stage NAME]]\n"
     "       pipelay --check SCENE.yaml\n"
     "       pipelay --help\n"
@@ -35,6 +37,9 @@ const char* kUsage =
     "                 nodes.csv, elements.csv, convergence.csv and VTK frames (.pvd) for ParaView\n"
     "  --overwrite    allow writing into an output folder that already holds files\n"
     "  --quiet        no progress lines, only the summary\n"
+    "  --cores N      1 or 2: evaluate the model on this many threads (default: 2 when the\n"
+    "                 process runs alone, without mpirun, and may use two CPUs; else 1). The\n"
+    "                 results are the same, bit for bit\n"
     "  --restart CHECKPOINT\n"
     "                 resume from a checkpoint (OUTDIR/checkpoints/*.h5: one at the end of every\n"
     "                 stage, and inside dynamic stages with checkpoint_every/checkpoint_interval):\n"
@@ -51,7 +56,17 @@ const char* kUsage =
 struct Options {
   std::string scene, output, restart, fromStage;
   bool check = false, help = false, overwrite = false, quiet = false;
+  int threads = 0;  // 0: the default (defaultThreads)
 };
+
+// Two threads when this process is the only rank and may run on two CPUs: the second evaluates
+// half of the model (StaticProblem). Under mpirun the ranks already share the cores.
+int defaultThreads() {
+  if (pipelay::mpiSize() > 1) return 1;
+  cpu_set_t cpus;
+  if (sched_getaffinity(0, sizeof cpus, &cpus) != 0) return 1;
+  return CPU_COUNT(&cpus) >= 2 ? 2 : 1;
+}
 
 bool parse(int argc, char** argv, Options& o, std::string& error) {
   for (int i = 1; i < argc; ++i) {
@@ -60,7 +75,12 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
     else if (a == "--check") o.check = true;
     else if (a == "--overwrite") o.overwrite = true;
     else if (a == "--quiet") o.quiet = true;
-    else if (a == "-o") {
+    else if (a == "--cores") {  // not --threads: Kokkos reads that one
+      if (++i == argc) return error = "--cores needs 1 or 2", false;
+      const std::string n = argv[i];
+      if (n != "1" && n != "2") return error = "--cores needs 1 or 2, not '" + n + "'", false;
+      o.threads = std::stoi(n);
+    } else if (a == "-o") {
       if (++i == argc) return error = "-o needs a folder", false;
       o.output = argv[i];
     } else if (a == "--restart") {
@@ -148,7 +168,8 @@ int main(int argc, char** argv) {
       run.restart = &checkpoint;
       run.fromStage = options.fromStage;
     }
-    pipelay::StageRunner runner(scene, model, timers);
+    pipelay::StageRunner runner(scene, model, timers,
+                                options.threads > 0 ? options.threads : defaultThreads());
     const auto lines = runner.run(run);
     if (root) {
       std::printf("nodes: %d\nelements: %d\n", model.nodeCount(), model.elementCount());

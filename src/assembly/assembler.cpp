@@ -31,6 +31,20 @@ void Assembler::addBlock(int r, int k, const double* tangent, int ld) {
   J += Eigen::Map<const RowMajor6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
 }
 
+void Assembler::add(const Assembler& other) {
+  const long rows = kDofPerNode * map_.graph.ownedCount();
+  for (long i = 0; i < rows; ++i) residual_[i] += other.residual_[i];
+  if (jacobian_) {
+    const long values = 36 * static_cast<long>(map_.graph.blockCount());
+    for (long i = 0; i < values; ++i) jacobian_[i] += other.jacobian_[i];
+  }
+  scale_.forceSquared += other.scale_.forceSquared;
+  scale_.roundOffSquared += other.scale_.roundOffSquared;
+  if (other.addedMass_.empty()) return;
+  if (addedMass_.empty()) addedMass_.assign(map_.graph.ownedCount(), Eigen::Matrix3d::Zero());
+  for (size_t r = 0; r < addedMass_.size(); ++r) addedMass_[r] += other.addedMass_[r];
+}
+
 void Assembler::finish() {
   if (!jacobian_ || !rotationTangent_) return;
   const BlockGraph& g = map_.graph;

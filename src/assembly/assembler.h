@@ -25,6 +25,10 @@ class Assembler : public ContributionSink {
   // rotationTangent: T(dtheta) per overlap node (used only with a Jacobian; null means identity;
   // it must stay unchanged until finish()).
   void start(double* residual, double* jacobian, const std::vector<Eigen::Matrix3d>* rotationTangent);
+  // Adds what `other` has gathered since its start() (into outputs of the same shape: both or
+  // neither with a Jacobian) to this one's outputs: the share of an evaluation gathered on another
+  // thread. Before finish(), which T must see the sum for.
+  void add(const Assembler& other);
   // Once every contribution is in: the rotation columns of the Jacobian times T (contributions are
   // summed with respect to spins first, so T multiplies each block once, not once per module).
   void finish();

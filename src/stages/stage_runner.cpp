@@ -61,11 +61,11 @@ struct StageRunner::Goal {
   bool followVessel = false;                   // translations: the vessel's hang-off point
 };
 
-StageRunner::StageRunner(const Scene& scene, const Model& model, Timers& timers)
+StageRunner::StageRunner(const Scene& scene, const Model& model, Timers& timers, int threads)
     : scene_(scene), model_(model), environment_(scene.environment),
       modules_(createModules(scene, model_, environment_)), timers_(timers),
       map_(DofMap::build(model_, mpiRank(), mpiSize())),
-      problem_(model_, environment_, modules_, map_, timers),
+      problem_(model_, environment_, modules_, map_, timers, threads),
       configuration_(Configuration::reference(model_)) {
   for (const auto& module : modules_)
     if (auto* vessel = dynamic_cast<Vessel*>(module.get())) vessel_ = vessel;

@@ -46,7 +46,8 @@ class StageRunner {
  public:
   // Builds the modules the scene names (and only those), the DOF map and the solver, on a copy
   // of the model (its topology never changes).
-  StageRunner(const Scene& scene, const Model& model, Timers& timers);
+  // threads: 2 evaluates the model on two threads (StaticProblem explains how), 1 on this one.
+  StageRunner(const Scene& scene, const Model& model, Timers& timers, int threads = 1);
   ~StageRunner();
   // Throws StageFailure when a stage cannot be completed, CheckpointError when options.restart
   // does not fit this scene (the message says what differs).

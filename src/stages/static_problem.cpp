@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <stdexcept>
 
 #include "solver/parallel.h"
@@ -38,10 +40,15 @@ std::vector<Vector6d> lumpedMass(const Model& model) {
 
 StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const std::vector<std::unique_ptr<PhysicsModule>>& modules,
-                             const DofMap& map, Timers& timers)
+                             const DofMap& map, Timers& timers, int threads)
     : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
-      assembler_(map), stepEndAssembler_(map),
+      assembler_(map), stepEndAssembler_(map), secondAssembler_(map),
+      worker_(threads > 1 ? std::make_unique<WorkerThread>() : nullptr),
       rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
+  for (const auto& module : modules_) {
+    inSecondShare_.push_back(module->name() != "beam");
+    moduleTime_.push_back(&timers_.entry("module " + module->name()));
+  }
   refreshElements();
 }
 
@@ -54,10 +61,10 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   loads_ = std::move(loads);
   const EvaluationContext context{model_, start_, environment_, localElements_,
                                   moduleLoadFactor_, 0.0, stepTime()};
-  for (const auto& module : modules_) {
-    if (!active(*module)) continue;
-    ScopedTimer timer(timers_, "module " + module->name());
-    module->beginStep(context);
+  for (size_t m = 0; m < modules_.size(); ++m) {
+    if (!active(*modules_[m])) continue;
+    ScopedTimer timer(*moduleTime_[m]);
+    modules_[m]->beginStep(context);
   }
   stepEndStart_.clear();
   if (timeStep_ && anyActsAtStepEnd()) {
@@ -77,10 +84,10 @@ void StaticProblem::assembleStepEnd(const Configuration& trial, double* residual
   const EvaluationContext context{model_, trial, environment_, localElements_, moduleLoadFactor_,
                                   timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt),
                                   stepTime(), stiffnessDamping_};
-  for (const auto& module : modules_) {
-    if (!active(*module) || !module->actsAtStepEnd()) continue;
-    ScopedTimer timer(timers_, "module " + module->name());
-    module->addContributions(context, stepEndAssembler_);
+  for (size_t m = 0; m < modules_.size(); ++m) {
+    if (!active(*modules_[m]) || !modules_[m]->actsAtStepEnd()) continue;
+    ScopedTimer timer(*moduleTime_[m]);
+    modules_[m]->addContributions(context, stepEndAssembler_);
   }
   stepEndAssembler_.finish();
 }
@@ -120,17 +127,58 @@ Configuration StaticProblem::applyIncrement(const std::vector<double>& increment
   return c;
 }
 
-void StaticProblem::assemble(const Configuration& trial, double* residual, double* jacobian) {
-  assembler_.start(residual, jacobian, &rotationTangent_);
+void StaticProblem::addSecondShare(const EvaluationContext& context, double* stepEndResidual,
+                                   double* stepEndJacobian) {
+  for (size_t m = 0; m < modules_.size(); ++m) {
+    if (!inSecondShare_[m] || !active(*modules_[m])) continue;
+    ScopedTimer timer(*moduleTime_[m]);
+    modules_[m]->addContributions(context, secondAssembler_);
+  }
+  // Here, not in the first share: a step-end module is in this share too (the beam is not one),
+  // and one module is never evaluated on two threads at once.
+  if (stepEndResidual) assembleStepEnd(context.configuration, stepEndResidual, stepEndJacobian);
+}
+
+void StaticProblem::assemble(const Configuration& trial, double* residual, double* jacobian,
+                             double* stepEndResidual, double* stepEndJacobian) {
   const double velocityFactor =
       timeStep_ ? timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt) : 0.0;
   const EvaluationContext context{model_, trial, environment_, localElements_,
                                   moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
-  for (const auto& module : modules_) {
-    if (!active(*module)) continue;
-    ScopedTimer timer(timers_, "module " + module->name());
-    module->addContributions(context, assembler_);
+  secondResidual_.resize(kDofPerNode * map_.graph.ownedCount());
+  if (jacobian) secondJacobian_.resize(36 * static_cast<size_t>(map_.graph.blockCount()));
+  secondAssembler_.start(secondResidual_.data(), jacobian ? secondJacobian_.data() : nullptr,
+                         &rotationTangent_);
+  const std::function<void()> secondShare = [&] {
+    addSecondShare(context, stepEndResidual, stepEndJacobian);
+  };
+  if (worker_) worker_->start(secondShare);
+  // The first share. The worker reads `context` and must be waited for even when this throws.
+  std::exception_ptr error;
+  try {
+    assembler_.start(residual, jacobian, &rotationTangent_);
+    for (size_t m = 0; m < modules_.size(); ++m) {
+      if (inSecondShare_[m] || !active(*modules_[m])) continue;
+      ScopedTimer timer(*moduleTime_[m]);
+      modules_[m]->addContributions(context, assembler_);
+    }
+    addNodalLoads(trial);
+  } catch (...) {
+    error = std::current_exception();
   }
+  if (worker_)
+    worker_->finish();
+  else if (!error)
+    secondShare();
+  if (error) std::rethrow_exception(error);
+  assembler_.add(secondAssembler_);
+  assembler_.finish();
+  // Mass-proportional damping is linear in the increments (velocities from Newmark): no T.
+  if (massDamping_ > 0)
+    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
+}
+
+void StaticProblem::addNodalLoads(const Configuration& trial) {
   // Nodal loads: the residual carries -F_ext. A follower load turns with the node,
   // F = R R_ref^-1 F0, whose derivative with respect to a spin w is -~F w; the residual's is +~F.
   for (const NodalLoad& load : loads_) {
@@ -147,10 +195,6 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
     }
     assembler_.addNode(load.node, r, load.follower ? &K : nullptr);
   }
-  assembler_.finish();
-  // Mass-proportional damping is linear in the increments (velocities from Newmark): no T.
-  if (massDamping_ > 0)
-    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
 }
 
 void StaticProblem::newmark(const Vector6d& d, const Vector6d& v0, const Vector6d& a0, Vector6d& v,
@@ -277,22 +321,28 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
     if (timeStep_) newmark(d, start_.velocity[n], start_.acceleration[n], trial_.velocity[n],
                            trial_.acceleration[n]);
   }
+  // A time step's step-end part S (and K_S) comes with the evaluation (StaticProblem::assemble).
+  const bool stepEnd = timeStep_ && !stepEndStart_.empty();
+  const int owned = kDofPerNode * g.ownedCount();
+  if (stepEnd) {
+    stepEndResidual_.resize(owned);
+    stepEndJacobian_.resize(jacobian ? 36 * static_cast<size_t>(g.blockCount()) : 0);
+  }
   try {
-    assemble(trial_, residual, jacobian);
+    assemble(trial_, residual, jacobian, stepEnd ? stepEndResidual_.data() : nullptr,
+             stepEnd && jacobian ? stepEndJacobian_.data() : nullptr);
   } catch (const std::domain_error&) {
     return false;  // an element left its range: the iterate is unusable
   }
   if (timeStep_) {
-    const int owned = kDofPerNode * g.ownedCount();
     lastIncrement_.assign(x, x + owned);  // owned nodes come first in the overlap
     lastForce_.assign(residual, residual + owned);
     addInertia(residual, jacobian);
-    if (!stepEndStart_.empty()) {  // R - alpha (S(x_n+1) - S(x_n)), tangent K - alpha K_S
-      std::vector<double> S(owned), K(jacobian ? 36 * g.blockCount() : 0);
-      assembleStepEnd(trial_, S.data(), jacobian ? K.data() : nullptr);
+    if (stepEnd) {  // R - alpha (S(x_n+1) - S(x_n)), tangent K - alpha K_S
       const double alpha = timeStep_->alpha;
-      for (int i = 0; i < owned; ++i) residual[i] -= alpha * (S[i] - stepEndStart_[i]);
-      for (size_t i = 0; i < K.size(); ++i) jacobian[i] -= alpha * K[i];
+      for (int i = 0; i < owned; ++i) residual[i] -= alpha * (stepEndResidual_[i] - stepEndStart_[i]);
+      if (jacobian)
+        for (size_t i = 0; i < stepEndJacobian_.size(); ++i) jacobian[i] -= alpha * stepEndJacobian_[i];
     }
   }
 

@@ -19,6 +19,7 @@
 
 #include "assembly/assembler.h"
 #include "assembly/dof_map.h"
+#include "assembly/worker_thread.h"
 #include "environment.h"
 #include "model/configuration.h"
 #include "module.h"
@@ -64,11 +65,16 @@ std::vector<ElementMass> elementMasses(const Model& model, bool consistent);
 // The lumped mass per node, [m m m j j j].
 std::vector<Vector6d> lumpedMass(const Model& model);
 
+// An evaluation is gathered in two shares, summed at the end: the beam's (with the nodal loads) and
+// every other module's (with the step-end part S). With threads = 2 the second share runs on a
+// worker thread at the same time as the first; on the J-lay scenes the two cost about the same
+// (beam 18 %, water, gravity and seabed 20 % of a run). The shares are summed in the same order
+// either way, so the results do not depend on the number of threads, bit for bit.
 class StaticProblem : public NonlinearProblem {
  public:
   StaticProblem(const Model& model, const Environment& environment,
                 const std::vector<std::unique_ptr<PhysicsModule>>& modules, const DofMap& map,
-                Timers& timers);
+                Timers& timers, int threads = 1);
 
   const BlockGraph& graph() const override { return map_.graph; }
   bool evaluate(const double* x, double* residual, double* jacobianValues) override;
@@ -132,7 +138,15 @@ class StaticProblem : public NonlinearProblem {
   ElementResults elementResults(const Configuration& configuration) const;
 
  private:
-  void assemble(const Configuration& trial, double* residual, double* jacobian);
+  // F (and K when jacobian is not null) at `trial` into the owned rows; with stepEndResidual, also
+  // the part S of the step-end modules (assembleStepEnd) into it and stepEndJacobian.
+  void assemble(const Configuration& trial, double* residual, double* jacobian,
+                double* stepEndResidual = nullptr, double* stepEndJacobian = nullptr);
+  // The modules of the second share into secondAssembler_ (see the class comment), and S when
+  // stepEndResidual is not null.
+  void addSecondShare(const EvaluationContext& context, double* stepEndResidual,
+                      double* stepEndJacobian);
+  void addNodalLoads(const Configuration& trial);
   // The part S of F (and its tangent, when jacobian is not null) of the modules that act at a time
   // step's end (PhysicsModule::actsAtStepEnd), into outputs of the owned rows' size.
   void assembleStepEnd(const Configuration& trial, double* residual, double* jacobian);
@@ -158,6 +172,12 @@ class StaticProblem : public NonlinearProblem {
   Timers& timers_;
   Assembler assembler_;
   Assembler stepEndAssembler_;  // the part of F that acts at a time step's end
+  // The second share of an evaluation, its outputs, and the thread it runs on (null: the caller's).
+  Assembler secondAssembler_;
+  std::vector<double> secondResidual_, secondJacobian_;
+  std::unique_ptr<WorkerThread> worker_;
+  std::vector<char> inSecondShare_;        // per module
+  std::vector<Timers::Entry*> moduleTime_;  // per module: "module <name>"
 
   Configuration start_, trial_;
   double moduleLoadFactor_ = 1.0;
@@ -175,6 +195,7 @@ class StaticProblem : public NonlinearProblem {
   // The last evaluation in a time step: its increment and F (owned rows).
   std::vector<double> lastIncrement_, lastForce_;
   std::vector<double> stepEndStart_;  // S(x_n): the step-end part of F at the step's start
+  std::vector<double> stepEndResidual_, stepEndJacobian_;  // S and K_S of the last evaluation
 };
 
 }  // namespace pipelay

@@ -1,0 +1,103 @@
+#include "assembly/worker_thread.h"
+
+#include <chrono>
+
+namespace pipelay {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// How long the worker spins for its next task before it sleeps: longer than the gaps between a
+// time step's evaluations (a linear solve, a step's bookkeeping: tens of microseconds), shorter
+// than anything a user would notice as a busy core after a run.
+constexpr auto kSpinTime = std::chrono::microseconds(300);
+// Spinning checks the clock and yields the core once every this many pause instructions (~1 us).
+constexpr int kChecksPerYield = 64;
+
+inline void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+}  // namespace
+
+WorkerThread::WorkerThread() : thread_([this] { loop(); }) {}
+
+WorkerThread::~WorkerThread() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+void WorkerThread::start(const std::function<void()>& task) {
+  task_ = &task;
+  // Sequentially consistent, like the worker's store to sleeping_ and its load of requested_:
+  // either the worker sees this request before it sleeps, or this sees it sleeping and wakes it.
+  requested_.fetch_add(1);
+  if (sleeping_.load()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    wake_.notify_one();
+  }
+}
+
+bool WorkerThread::claim(unsigned id) {
+  unsigned previous = id - 1;
+  return claimed_.compare_exchange_strong(previous, id);
+}
+
+void WorkerThread::finish() {
+  const unsigned id = requested_.load();
+  if (claim(id)) {  // the worker has not begun it
+    const std::function<void()>* task = task_;
+    task_ = nullptr;
+    (*task)();
+    return;
+  }
+  for (int checks = 1; finished_.load() != id; ++checks) {
+    pause();
+    if (checks % kChecksPerYield == 0) std::this_thread::yield();
+  }
+  task_ = nullptr;
+  if (error_) {
+    const std::exception_ptr error = error_;
+    error_ = nullptr;
+    std::rethrow_exception(error);
+  }
+}
+
+void WorkerThread::loop() {
+  unsigned seen = 0;
+  for (;;) {
+    const Clock::time_point sleepAt = Clock::now() + kSpinTime;
+    for (int checks = 1; requested_.load() == seen && !stop_.load(); ++checks) {
+      pause();
+      if (checks % kChecksPerYield != 0) continue;
+      if (Clock::now() < sleepAt) {
+        std::this_thread::yield();
+        continue;
+      }
+      std::unique_lock<std::mutex> lock(mutex_);
+      sleeping_ = true;
+      wake_.wait(lock, [&] { return requested_.load() != seen || stop_.load(); });
+      sleeping_ = false;
+    }
+    if (requested_.load() == seen) return;  // stopped with nothing to do
+    seen = requested_.load();
+    if (!claim(seen)) continue;  // its owner ran it
+    try {
+      (*task_)();
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    finished_.store(seen);
+  }
+}
+
+}  // namespace pipelay
