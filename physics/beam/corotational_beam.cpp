@@ -76,6 +76,9 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
 }
 
 std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
+  // The angle of a rotation is acos((trace - 1) / 2): compared by its cosine, without an acos per
+  // node at every accepted step.
+  static const double minCosine = std::cos(kMaxFrameAngle);
   for (int e : c.elements) {
     // A cable's bending stiffness only steadies the solve: how its ends turn does not matter.
     if (c.model.sections[c.model.elements[e].section].cable) continue;
@@ -85,11 +88,12 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
     const BeamElement& element = c.model.elements[e];
     for (int node : element.node) {
       const Eigen::Matrix3d relative = r.frame.transpose() * c.configuration.rotation[node].toRotationMatrix();
-      const double angle = std::acos(std::clamp(0.5 * (relative.trace() - 1.0), -1.0, 1.0));
-      if (angle > kMaxFrameAngle)
-        return "beam: element " + std::to_string(e) + " has node " + std::to_string(node) +
-               " turned " + std::to_string(angle) + " rad from the element frame: a folded, "
-               "spurious equilibrium (refine the mesh or the load steps)";
+      const double cosine = std::clamp(0.5 * (relative.trace() - 1.0), -1.0, 1.0);
+      if (cosine >= minCosine) continue;
+      const double angle = std::acos(cosine);
+      return "beam: element " + std::to_string(e) + " has node " + std::to_string(node) +
+             " turned " + std::to_string(angle) + " rad from the element frame: a folded, "
+             "spurious equilibrium (refine the mesh or the load steps)";
     }
     const Vector7d& d = r.localDeformation;
     const double worst = std::max({std::abs(d[1]), std::abs(d[2]), std::abs(d[5]), std::abs(d[6])});

@@ -23,20 +23,24 @@ void Assembler::start(double* residual, double* jacobian,
 }
 
 void Assembler::addBlock(int r, int k, const double* tangent, int ld) {
-  // Block k of row r in the point CSR values: row-major, one point row every 6 n_r values.
+  // Block k of row r in the point CSR values: row-major, one point row every 6 n_r values. Plain
+  // loops with the inner six contiguous on both sides: the compiler vectorises them, where Eigen's
+  // runtime-stride maps left a loop per row.
   const BlockGraph& g = map_.graph;
-  const int first = g.rowStart[r], n = g.rowStart[r + 1] - first;
-  Eigen::Map<RowMajor6d, 0, Eigen::OuterStride<>> J(
-      jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first), Eigen::OuterStride<>(6 * n));
-  J += Eigen::Map<const RowMajor6d, 0, Eigen::OuterStride<>>(tangent, Eigen::OuterStride<>(ld));
+  const int first = g.rowStart[r], stride = 6 * (g.rowStart[r + 1] - first);
+  double* J = jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first);
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) J[a * stride + b] += tangent[a * ld + b];
 }
 
 void Assembler::add(const Assembler& other) {
+  using Values = Eigen::Map<Eigen::VectorXd>;
+  using ConstValues = Eigen::Map<const Eigen::VectorXd>;
   const long rows = kDofPerNode * map_.graph.ownedCount();
-  for (long i = 0; i < rows; ++i) residual_[i] += other.residual_[i];
+  Values(residual_, rows) += ConstValues(other.residual_, rows);
   if (jacobian_) {
     const long values = 36 * static_cast<long>(map_.graph.blockCount());
-    for (long i = 0; i < values; ++i) jacobian_[i] += other.jacobian_[i];
+    Values(jacobian_, values) += ConstValues(other.jacobian_, values);
   }
   scale_.forceSquared += other.scale_.forceSquared;
   scale_.roundOffSquared += other.scale_.roundOffSquared;
