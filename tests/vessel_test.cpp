@@ -119,6 +119,44 @@ TEST(Vessel, VelocityAndAccelerationMatchFiniteDifferencesOfPosition) {
   }
 }
 
+// dofs() sums four components at a time (waves/quad.h: AVX2 and FMA where the processor has them,
+// the component count padded with zero amplitudes); against the sums written out per component
+// with glibc's cos and sin it agrees to round-off. 13 components in two directions, forward speed.
+TEST(Vessel, VectorisedDofsMatchTheDirectSums) {
+  const WaterColumn water{9.81, 80.0, 0.0};
+  std::vector<WaveComponent> c;
+  for (int i = 0; i < 13; ++i)
+    c.push_back(makeComponent(0.1 + 0.05 * i, 0.35 + 0.12 * i, i % 3 ? 0.9 : -2.2, 0.7 * i, water));
+  BoxHull hull;
+  hull.length = 130;
+  hull.beam = 28;
+  hull.draught = 7;
+  hull.kg = 11;
+  hull.speed = 1.5;
+  VesselPlacement placement;
+  placement.reference = Eigen::Vector3d(-15, 40, 0);
+  placement.heading = 0.3;
+  placement.speed = hull.speed;
+  const VesselMotion vessel(placement, WaveField(water, c), boxRaoFunction(hull));
+  for (double t : {0.0, 17.25, 950.0}) {
+    VesselDofs direct;
+    for (const VesselMotion::ComponentResponse& r : vessel.responses()) {
+      const double we = r.encounterFrequency;
+      for (int j = 0; j < 6; ++j) {
+        const double theta = we * t + r.phase0 + r.phase[j];
+        direct.value[j] += r.amplitude[j] * std::cos(theta);
+        direct.rate[j] -= r.amplitude[j] * we * std::sin(theta);
+        direct.acceleration[j] -= r.amplitude[j] * we * we * std::cos(theta);
+      }
+    }
+    const VesselDofs q = vessel.dofs(t);
+    EXPECT_LT((q.value - direct.value).norm(), 1e-13) << t;
+    EXPECT_LT((q.rate - direct.rate).norm(), 1e-13) << t;
+    EXPECT_LT((q.acceleration - direct.acceleration).norm(), 1e-13) << t;
+    EXPECT_GT(direct.value.norm(), 0.1);
+  }
+}
+
 TEST(Vessel, ForwardSpeedMovesTheVesselAndShiftsTheEncounterFrequency) {
   const double T = 10.0, mu = 0.0;  // waves along +x
   const WaveField waves = WaveField::regular(WaterColumn{}, 2.0, T, mu, 0.0);

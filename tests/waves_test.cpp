@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "waves/exponential.h"
+#include "waves/quad.h"
 #include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 #include "vessel/vessel_motion.h"
@@ -37,6 +38,15 @@ WaveField mixedSea(const WaterColumn& water) {
   return WaveField(water, c);
 }
 
+// sineCosine and exponential compiled as the wave field's loops are (waves/quad.h): the clone this
+// processor runs (AVX2 with FMA on most), next to the tests' own baseline x86-64 calls.
+PIPELAY_SEA_KERNEL void dispatchedSineCosine(const double* theta, int n, double* c, double* s) {
+  sineCosine(theta, n, c, s);
+}
+PIPELAY_SEA_KERNEL void dispatchedExponential(const double* x, int n, double* e) {
+  exponential(x, n, e);
+}
+
 TEST(Waves, SplitMix64MatchesItsReferenceOutputs) {
   // The reference sequence for seed 1234567 (Vigna's splitmix64.c; the Rosetta Code task
   // "Pseudo-random numbers/Splitmix64" lists the same five numbers).
@@ -58,65 +68,70 @@ TEST(Waves, SplitMix64MatchesItsReferenceOutputs) {
 
 // The wave field's own sine and cosine against glibc's (correctly rounded here): within 4e-16 of
 // them over every quadrant, near the multiples of pi/2 where the reduction cancels most, and up to
-// the fast path's limit; beyond it glibc's values themselves.
+// the fast path's limit; beyond it glibc's values themselves. Both builds: baseline and dispatched.
 TEST(Waves, FastSineCosineMatchesTheLibraryTo4e16) {
-  std::vector<double> theta;
-  SplitMix64 random(7);
-  for (int i = 0; i < 20000; ++i) theta.push_back((2 * random.uniform() - 1) * 1e4);
-  for (int i = 0; i < 2000; ++i) theta.push_back((2 * random.uniform() - 1) * kFastPhaseLimit);
-  for (int k = -1000; k <= 1000; ++k)
-    for (double off : {0.0, 1e-12, -1e-9, 3e-7}) theta.push_back(k * kPi / 2 + off);
-  std::vector<double> c(theta.size()), s(theta.size());
-  sineCosine(theta.data(), static_cast<int>(theta.size()), c.data(), s.data());
-  double worst = 0;
-  for (size_t i = 0; i < theta.size(); ++i) {
-    worst = std::max(worst, std::abs(c[i] - std::cos(theta[i])));
-    worst = std::max(worst, std::abs(s[i] - std::sin(theta[i])));
+  for (auto* sineCosine : {&pipelay::sineCosine, &dispatchedSineCosine}) {
+    std::vector<double> theta;
+    SplitMix64 random(7);
+    for (int i = 0; i < 20000; ++i) theta.push_back((2 * random.uniform() - 1) * 1e4);
+    for (int i = 0; i < 2000; ++i) theta.push_back((2 * random.uniform() - 1) * kFastPhaseLimit);
+    for (int k = -1000; k <= 1000; ++k)
+      for (double off : {0.0, 1e-12, -1e-9, 3e-7}) theta.push_back(k * kPi / 2 + off);
+    std::vector<double> c(theta.size()), s(theta.size());
+    sineCosine(theta.data(), static_cast<int>(theta.size()), c.data(), s.data());
+    double worst = 0;
+    for (size_t i = 0; i < theta.size(); ++i) {
+      worst = std::max(worst, std::abs(c[i] - std::cos(theta[i])));
+      worst = std::max(worst, std::abs(s[i] - std::sin(theta[i])));
+    }
+    EXPECT_LT(worst, 4e-16);
+    // One phase beyond the limit sends the whole array to glibc.
+    const double big[5] = {0.3, 2 * kFastPhaseLimit, -1e9, -2.0, 1.0};
+    double cb[5], sb[5];
+    sineCosine(big, 5, cb, sb);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_EQ(cb[i], std::cos(big[i]));
+      EXPECT_EQ(sb[i], std::sin(big[i]));
+    }
+    const double nan[3] = {0.5, std::numeric_limits<double>::quiet_NaN(), 1.5};
+    sineCosine(nan, 3, cb, sb);
+    EXPECT_TRUE(std::isnan(cb[1]) && std::isnan(sb[1]));
+    EXPECT_EQ(cb[2], std::cos(1.5));
   }
-  EXPECT_LT(worst, 4e-16);
-  // One phase beyond the limit sends the whole array to glibc.
-  const double big[5] = {0.3, 2 * kFastPhaseLimit, -1e9, -2.0, 1.0};
-  double cb[5], sb[5];
-  sineCosine(big, 5, cb, sb);
-  for (int i = 0; i < 5; ++i) {
-    EXPECT_EQ(cb[i], std::cos(big[i]));
-    EXPECT_EQ(sb[i], std::sin(big[i]));
-  }
-  const double nan[3] = {0.5, std::numeric_limits<double>::quiet_NaN(), 1.5};
-  sineCosine(nan, 3, cb, sb);
-  EXPECT_TRUE(std::isnan(cb[1]) && std::isnan(sb[1]));
-  EXPECT_EQ(cb[2], std::cos(1.5));
 }
 
 // The depth profiles' exponential against glibc's (correctly rounded): within 1 ulp over the fast
 // path's range, where the profiles' k z of short waves at depth and the decaying e^{-k(z+2d)} of
-// finite depth lie, and glibc's own values beyond it (subnormal and zero results, overflow).
+// finite depth lie, and glibc's own values beyond it (subnormal and zero results, overflow). Both
+// builds: baseline and dispatched.
 TEST(Waves, FastExponentialMatchesTheLibraryTo1Ulp) {
-  std::vector<double> x;
-  SplitMix64 random(11);
-  for (int i = 0; i < 20000; ++i) x.push_back(-kFastExpLimit * random.uniform());
-  for (int i = 0; i < 20000; ++i) x.push_back(-60 * random.uniform());
-  for (int i = 0; i < 2000; ++i) x.push_back(kFastExpLimit * random.uniform());
-  for (int k = -1021; k <= 1021; ++k)  // near the reduction's boundaries (n + 1/2) ln 2
-    for (double off : {0.0, 1e-12, -1e-9}) x.push_back((k + 0.5) * std::log(2.0) + off);
-  for (double v : {0.0, -0.0, -1e-300, -kFastExpLimit, kFastExpLimit}) x.push_back(v);
-  std::vector<double> e(x.size());
-  exponential(x.data(), static_cast<int>(x.size()), e.data());
-  std::int64_t worst = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    const std::int64_t ulps = static_cast<std::int64_t>(bitsOf(e[i]) - bitsOf(std::exp(x[i])));
-    worst = std::max(worst, std::abs(ulps));
+  for (auto* exponential : {&pipelay::exponential, &dispatchedExponential}) {
+    std::vector<double> x;
+    SplitMix64 random(11);
+    for (int i = 0; i < 20000; ++i) x.push_back(-kFastExpLimit * random.uniform());
+    for (int i = 0; i < 20000; ++i) x.push_back(-60 * random.uniform());
+    for (int i = 0; i < 2000; ++i) x.push_back(kFastExpLimit * random.uniform());
+    for (int k = -1021; k <= 1021; ++k)  // near the reduction's boundaries (n + 1/2) ln 2
+      for (double off : {0.0, 1e-12, -1e-9}) x.push_back((k + 0.5) * std::log(2.0) + off);
+    for (double v : {0.0, -0.0, -1e-300, -kFastExpLimit, kFastExpLimit}) x.push_back(v);
+    std::vector<double> e(x.size());
+    exponential(x.data(), static_cast<int>(x.size()), e.data());
+    std::int64_t worst = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      const std::int64_t ulps = static_cast<std::int64_t>(bitsOf(e[i]) - bitsOf(std::exp(x[i])));
+      worst = std::max(worst, std::abs(ulps));
+    }
+    EXPECT_LE(worst, 1);
+    EXPECT_EQ(e[x.size() - 5], 1.0);
+    const double beyond[6] = {-1.0, -709.0, -745.0, -800.0,
+                              -std::numeric_limits<double>::infinity(), 710.0};
+    double eb[6];
+    exponential(beyond, 6, eb);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(eb[i], std::exp(beyond[i])) << beyond[i];
+    const double nan[2] = {-1.0, std::numeric_limits<double>::quiet_NaN()};
+    exponential(nan, 2, eb);
+    EXPECT_TRUE(std::isnan(eb[1]));
   }
-  EXPECT_LE(worst, 1);
-  EXPECT_EQ(e[x.size() - 5], 1.0);
-  const double beyond[6] = {-1.0, -709.0, -745.0, -800.0, -std::numeric_limits<double>::infinity(),
-                            710.0};
-  double eb[6];
-  exponential(beyond, 6, eb);
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(eb[i], std::exp(beyond[i])) << beyond[i];
-  const double nan[2] = {-1.0, std::numeric_limits<double>::quiet_NaN()};
-  exponential(nan, 2, eb);
-  EXPECT_TRUE(std::isnan(eb[1]));
 }
 
 TEST(Waves, FiniteDepthDispersionIsSolvedTo1e12) {
@@ -233,6 +248,69 @@ TEST(Waves, GroupedComponentsSumToTheSeparateFields) {
       EXPECT_LT((k.acceleration - sum.acceleration).norm(), 1e-14);
       EXPECT_LT((k.velocityGradient - sum.velocityGradient).norm(), 1e-14);
       EXPECT_LT((k.accelerationGradient - sum.accelerationGradient).norm(), 1e-14);
+    }
+  }
+}
+
+// A sea of many components against its sums written out one component at a time with glibc's
+// cos, sin and exp: the field's vectorised loops (four components at a time, runs padded with
+// zero amplitudes, AVX2 and FMA where the processor has them) agree to round-off, 1e-13.
+// Three directions whose runs (11, 6, 5 components) all need padding, deep and finite depth.
+TEST(Waves, VectorisedSumsMatchTheDirectSums) {
+  for (const WaterColumn& water : {deepWater(), finiteWater(45.0, 1.0)}) {
+    std::vector<WaveComponent> c;
+    SplitMix64 random(3);
+    const double directions[3] = {0.4, -1.9, 2.8};
+    for (int i = 0; i < 22; ++i) {
+      const double direction = directions[i < 11 ? 0 : i < 17 ? 1 : 2];
+      c.push_back(makeComponent(0.05 + 0.1 * random.uniform(), 0.3 + 2 * random.uniform(),
+                                direction, 2 * kPi * random.uniform(), water));
+    }
+    const WaveField sea(water, c);
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(12, -7, -3.5), Eigen::Vector3d(-80, 30, -20),
+                                     Eigen::Vector3d(3, 140, -40)}) {
+      for (double t : {0.0, 9.3, 1234.5}) {
+        SurfacePoint surface;
+        surface.height = water.surfaceLevel;
+        WaveKinematics sum;
+        const double z = p.z() - water.surfaceLevel;
+        for (const WaveComponent& one : c) {
+          const double a = one.amplitude, w = one.frequency, k = one.waveNumber;
+          const Eigen::Vector3d d(std::cos(one.direction), std::sin(one.direction), 0);
+          const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+          const double theta = w * t - k * (p.x() * d.x() + p.y() * d.y()) + one.phase;
+          const double h = water.depth;
+          const double C = water.deep() ? std::exp(k * z) : std::cosh(k * (z + h)) / std::sinh(k * h);
+          const double S = water.deep() ? C : std::sinh(k * (z + h)) / std::sinh(k * h);
+          surface.height += a * std::cos(theta);
+          surface.slope += a * k * std::sin(theta) * d.head<2>();
+          sum.velocity += a * w * (C * std::cos(theta) * d - S * std::sin(theta) * up);
+          sum.acceleration -= a * w * w * (C * std::sin(theta) * d + S * std::cos(theta) * up);
+          // The gradients as wave_field.cpp writes them: P d d^T + Q (z d^T + d z^T) - P z z^T.
+          const auto gradient = [&](double P, double Q) -> Eigen::Matrix3d {
+            return P * d * d.transpose() + Q * (up * d.transpose() + d * up.transpose()) -
+                   P * up * up.transpose();
+          };
+          sum.velocityGradient +=
+              gradient(a * w * k * C * std::sin(theta), a * w * k * S * std::cos(theta));
+          sum.accelerationGradient +=
+              gradient(a * w * w * k * C * std::cos(theta), -a * w * w * k * S * std::sin(theta));
+        }
+        const SurfacePoint s = sea.surface(p.x(), p.y(), t);
+        EXPECT_NEAR(s.height, surface.height, 1e-13);
+        EXPECT_LT((s.slope - surface.slope).norm(), 1e-13);
+        ASSERT_LT(p.z(), s.height);
+        const WaveKinematics k = sea.kinematics(p, t, true);
+        EXPECT_LT((k.velocity - sum.velocity).norm(), 1e-13);
+        EXPECT_LT((k.acceleration - sum.acceleration).norm(), 1e-13);
+        EXPECT_LT((k.velocityGradient - sum.velocityGradient).norm(), 1e-13);
+        EXPECT_LT((k.accelerationGradient - sum.accelerationGradient).norm(), 1e-13);
+        SurfacePoint below;
+        const WaveKinematics kb = sea.kinematicsBelowSurface(p, t, below);
+        EXPECT_EQ(below.height, s.height);
+        EXPECT_EQ(kb.velocity, k.velocity);
+        EXPECT_EQ(kb.accelerationGradient, k.accelerationGradient);
+      }
     }
   }
 }

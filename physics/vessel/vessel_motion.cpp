@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "waves/quad.h"
 #include "waves/sine_cosine.h"
 
 namespace pipelay {
@@ -438,27 +439,51 @@ VesselMotion::VesselMotion(const VesselPlacement& placement, const WaveField& wa
     }
     responses_.push_back(r);
   }
+  const int n = static_cast<int>(responses_.size());
+  const int stride = (n + kQuad - 1) / kQuad * kQuad;
+  arrays_.stride = stride;
+  arrays_.frequency.assign(stride, 0.0);
+  arrays_.phase0.assign(stride, 0.0);
+  for (std::vector<double>* v : {&arrays_.phase, &arrays_.amplitude, &arrays_.rateAmplitude,
+                                 &arrays_.accelerationAmplitude})
+    v->assign(6 * stride, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const ComponentResponse& r = responses_[i];
+    arrays_.frequency[i] = r.encounterFrequency;
+    arrays_.phase0[i] = r.phase0;
+    for (int j = 0; j < 6; ++j) {
+      const double a = r.amplitude[j], we = r.encounterFrequency;
+      arrays_.phase[j * stride + i] = r.phase[j];
+      arrays_.amplitude[j * stride + i] = a;
+      arrays_.rateAmplitude[j * stride + i] = a * we;
+      arrays_.accelerationAmplitude[j * stride + i] = a * we * we;
+    }
+  }
 }
 
-VesselDofs VesselMotion::dofs(double t) const {
+PIPELAY_SEA_KERNEL VesselDofs VesselMotion::dofs(double t) const {
   // A phase per component and degree of freedom, their cosines and sines in one vectorised pass
-  // (libm's, one pair at a time, cost as much as a Newton iteration of the 20-element J-lay).
-  const int n = 6 * static_cast<int>(responses_.size());
-  std::vector<double> theta(n), c(n), s(n);
-  for (size_t i = 0; i < responses_.size(); ++i) {
-    const ComponentResponse& r = responses_[i];
-    for (int j = 0; j < 6; ++j) theta[6 * i + j] = r.encounterFrequency * t + r.phase0 + r.phase[j];
+  // (libm's, one pair at a time, cost as much as a Newton iteration of the 20-element J-lay), in
+  // scratch arrays kept per thread (no allocation per call; const calls may run in parallel).
+  const int m = arrays_.stride, n = 6 * m;
+  thread_local std::vector<double> theta, c, s;
+  for (std::vector<double>* v : {&theta, &c, &s}) v->resize(n);
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < m; ++i)
+      theta[j * m + i] = arrays_.frequency[i] * t + arrays_.phase0[i] + arrays_.phase[j * m + i];
   }
   sineCosine(theta.data(), n, c.data(), s.data());
   VesselDofs out;
-  for (size_t i = 0; i < responses_.size(); ++i) {
-    const ComponentResponse& r = responses_[i];
-    const double we = r.encounterFrequency;
-    for (int j = 0; j < 6; ++j) {
-      out.value[j] += r.amplitude[j] * c[6 * i + j];
-      out.rate[j] -= r.amplitude[j] * we * s[6 * i + j];
-      out.acceleration[j] -= r.amplitude[j] * we * we * c[6 * i + j];
+  for (int j = 0; j < 6; ++j) {
+    Quad value{}, rate{}, acceleration{};
+    for (int i = j * m; i < (j + 1) * m; i += kQuad) {
+      value += quadAt(arrays_.amplitude.data(), i) * quadAt(c.data(), i);
+      rate -= quadAt(arrays_.rateAmplitude.data(), i) * quadAt(s.data(), i);
+      acceleration -= quadAt(arrays_.accelerationAmplitude.data(), i) * quadAt(c.data(), i);
     }
+    out.value[j] = total(value);
+    out.rate[j] = total(rate);
+    out.acceleration[j] = total(acceleration);
   }
   // The sea's ramp-in (wave_field.h) ramps the vessel's wave response too: (r xi)' = r xi' + r' xi.
   if (waveRamp_ > 0) {

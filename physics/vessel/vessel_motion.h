@@ -208,6 +208,16 @@ class VesselMotion {
   VesselPlacement placement_;
   Eigen::Matrix3d headingRotation_;
   std::vector<ComponentResponse> responses_;
+  // The responses as dofs() sums them, four components at a time (waves/quad.h): per component i
+  // its w_e and phase0, and per degree of freedom j at j * stride + i zeta_j and the amplitude
+  // times 1, w_e and w_e^2; stride is the number of components padded to a multiple of four with
+  // zero amplitudes.
+  struct DofArrays {
+    std::vector<double> frequency, phase0;
+    std::vector<double> phase, amplitude, rateAmplitude, accelerationAmplitude;
+    int stride = 0;
+  };
+  DofArrays arrays_;
   double waveRamp_ = 0;  // the sea's ramp-in, s (wave_field.h)
 };
 

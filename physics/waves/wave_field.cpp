@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "waves/exponential.h"
+#include "waves/quad.h"
 #include "waves/sine_cosine.h"
 #include "waves/splitmix64.h"
 
@@ -15,20 +16,6 @@ namespace pipelay {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Two doubles, one SSE2 register: the sums over components take two at a time (GCC and Clang
-// vector extensions; the compiler does not vectorise a floating-point sum by itself, as that
-// reorders its additions). may_alias: the arrays are written as doubles.
-using Pair = double __attribute__((vector_size(16), __may_alias__));
-
-// The two doubles from index i (even) of an array: aligned, as operator new aligns the arrays to
-// 16 bytes (checked here) and runs begin at even indices, so the products read them straight from
-// memory.
-static_assert(__STDCPP_DEFAULT_NEW_ALIGNMENT__ >= alignof(Pair));
-Pair pairAt(const double* v, int i) { return *reinterpret_cast<const Pair*>(v + i); }
-Pair pairAt(const std::vector<double>& v, int i) { return pairAt(v.data(), i); }
-
-double total(Pair p) { return p[0] + p[1]; }
 
 // Composite Simpson's rule with n (even) intervals.
 template <class F>
@@ -215,7 +202,8 @@ WaveField::WaveField(const WaterColumn& water, std::vector<WaveComponent> compon
       if (c.direction != direction) break;
       arrays_.append(c, c.amplitude, water_);
     }
-    if ((next - first) % 2) arrays_.append(components_[order[next - 1]], 0.0, water_);  // padding
+    while ((arrays_.size() - run.begin) % kQuad)  // padding
+      arrays_.append(components_[order[next - 1]], 0.0, water_);
     run.end = arrays_.size();
     runs_.push_back(run);
   }
@@ -246,7 +234,7 @@ WaveField::Scratch& WaveField::scratch() const {
   return w;
 }
 
-void WaveField::phases(double x, double y, double t, Scratch& w) const {
+PIPELAY_SEA_KERNEL void WaveField::phases(double x, double y, double t, Scratch& w) const {
   for (const Run& run : runs_) {
     const double xbar = x * run.cosMu + y * run.sinMu;
     for (int i = run.begin; i < run.end; ++i)
@@ -255,14 +243,14 @@ void WaveField::phases(double x, double y, double t, Scratch& w) const {
   sineCosine(w.theta.data(), arrays_.size(), w.cos.data(), w.sin.data());
 }
 
-SurfacePoint WaveField::surfaceFrom(const Scratch& w, double t) const {
+PIPELAY_SEA_KERNEL SurfacePoint WaveField::surfaceFrom(const Scratch& w, double t) const {
   SurfacePoint out;
   for (const Run& run : runs_) {
-    Pair height{}, slope{};
-    for (int i = run.begin; i < run.end; i += 2) {
-      height += pairAt(arrays_.a, i) * pairAt(w.cos, i);
+    Quad height{}, slope{};
+    for (int i = run.begin; i < run.end; i += kQuad) {
+      height += quadAt(arrays_.a.data(), i) * quadAt(w.cos.data(), i);
       // d(theta)/dx = -k cos(mu), so d(a cos theta)/dx = a k cos(mu) sin(theta).
-      slope += pairAt(arrays_.ak, i) * pairAt(w.sin, i);
+      slope += quadAt(arrays_.ak.data(), i) * quadAt(w.sin.data(), i);
     }
     out.height += total(height);
     out.slope += total(slope) * Eigen::Vector2d(run.cosMu, run.sinMu);
@@ -307,7 +295,7 @@ WaveKinematics WaveField::kinematicsBelowSurface(const Eigen::Vector3d& point, d
   return kinematicsFrom(std::min(point.z(), surface.height - 1e-9), w, t, true);
 }
 
-void WaveField::depthProfiles(double z, Scratch& w) const {
+PIPELAY_SEA_KERNEL void WaveField::depthProfiles(double z, Scratch& w) const {
   const int n = arrays_.size();
   for (int i = 0; i < n; ++i) w.exponent[i] = arrays_.k[i] * z;
   exponential(w.exponent.data(), n, w.c.data());
@@ -323,7 +311,7 @@ void WaveField::depthProfiles(double z, Scratch& w) const {
   }
 }
 
-WaveKinematics WaveField::kinematicsFrom(double height, Scratch& w, double t,
+PIPELAY_SEA_KERNEL WaveKinematics WaveField::kinematicsFrom(double height, Scratch& w, double t,
                                          bool gradients) const {
   WaveKinematics out;
   double z = height - water_.surfaceLevel;
@@ -352,19 +340,21 @@ WaveKinematics WaveField::kinematicsFrom(double height, Scratch& w, double t,
   double pu[3] = {0, 0, 0}, qu[2] = {0, 0}, pa[3] = {0, 0, 0}, qa[2] = {0, 0};  // xx xy yy, x y
   double puSum = 0, paSum = 0;
   for (const Run& run : runs_) {
-    Pair U{}, W{}, A{}, B{}, Pu{}, Qu{}, Pa{}, Qa{};
-    for (int i = run.begin; i < run.end; i += 2) {
-      const Pair c = pairAt(w.c, i), s = pairAt(profileS, i);
-      const Pair cosTheta = pairAt(w.cos, i), sinTheta = pairAt(w.sin, i);
-      const Pair cCos = c * cosTheta, cSin = c * sinTheta, sCos = s * cosTheta, sSin = s * sinTheta;
-      U += pairAt(arrays_.aw, i) * cCos;
-      W += pairAt(arrays_.aw, i) * sSin;
-      A += pairAt(arrays_.aw2, i) * cSin;
-      B += pairAt(arrays_.aw2, i) * sCos;
-      Pu += pairAt(arrays_.awk, i) * cSin;
-      Qu += pairAt(arrays_.awk, i) * sCos;
-      Pa += pairAt(arrays_.aw2k, i) * cCos;
-      Qa -= pairAt(arrays_.aw2k, i) * sSin;
+    Quad U{}, W{}, A{}, B{}, Pu{}, Qu{}, Pa{}, Qa{};
+    for (int i = run.begin; i < run.end; i += kQuad) {
+      const Quad c = quadAt(w.c.data(), i), s = quadAt(profileS, i);
+      const Quad cosTheta = quadAt(w.cos.data(), i), sinTheta = quadAt(w.sin.data(), i);
+      const Quad cCos = c * cosTheta, cSin = c * sinTheta, sCos = s * cosTheta, sSin = s * sinTheta;
+      const Quad aw = quadAt(arrays_.aw.data(), i), aw2 = quadAt(arrays_.aw2.data(), i);
+      const Quad awk = quadAt(arrays_.awk.data(), i), aw2k = quadAt(arrays_.aw2k.data(), i);
+      U += aw * cCos;
+      W += aw * sSin;
+      A += aw2 * cSin;
+      B += aw2 * sCos;
+      Pu += awk * cSin;
+      Qu += awk * sCos;
+      Pa += aw2k * cCos;
+      Qa -= aw2k * sSin;
     }
     const double dx = run.cosMu, dy = run.sinMu;
     ux += total(U) * dx;

@@ -204,12 +204,12 @@ class WaveField {
  private:
   // The sums over the components are the cost of every evaluation (one per node and element per
   // time step), so the field keeps what they need per component as contiguous arrays of
-  // constants, and the sums run two components at a time (SSE2 vectors). Components travelling the
-  // same way sit next to each other, in runs: a run's heading (cos mu, sin mu) factors out of its
-  // sums, which leaves eight of them for the kinematics instead of 18 and two for the surface
-  // instead of three (a long-crested sea is one run).
-  // Each run is padded to an even length with a zero-amplitude copy of its last component, which
-  // adds exact zeros to every sum and spares the loops a remainder.
+  // constants, and the sums run four components at a time (waves/quad.h: AVX2 where the processor
+  // has it). Components travelling the same way sit next to each other, in runs: a run's heading
+  // (cos mu, sin mu) factors out of its sums, which leaves eight of them for the kinematics instead
+  // of 18 and two for the surface instead of three (a long-crested sea is one run).
+  // Each run is padded to a multiple of four with zero-amplitude copies of its last component,
+  // which add exact zeros to every sum and spare the loops a remainder.
   struct Run {
     int begin = 0, end = 0;  // [begin, end) in the arrays below
     double cosMu = 1, sinMu = 0;

@@ -1,0 +1,38 @@
+// Four doubles as one vector, for the sums over sea components (wave_field.cpp, vessel_motion.cpp),
+// and the attribute that compiles those loops for two instruction sets.
+//
+// The compilers do not vectorise a floating-point sum by themselves (that reorders its additions),
+// so the sums are written four components at a time with GCC's vector extension: one AVX2
+// register, or two SSE2 ones in the baseline x86-64 build (the compiler splits each operation),
+// the same additions in the same order either way.
+//
+// PIPELAY_SEA_KERNEL marks the functions that loop over the components (theirs and the inline
+// sineCosine / exponential they call): GCC compiles each twice, for baseline x86-64 and for
+// x86-64-v3 (AVX2, FMA), and the dynamic loader picks the clone the processor runs, once per
+// process (target_clones, an ifunc), so the binary still runs on any x86-64. The x86-64-v3 clone
+// fuses a * b + c into one rounding, so its results differ from the baseline's in the last bits.
+// AVX-512 is left out: valgrind, which the tests sometimes run under, does not implement it.
+#pragma once
+
+namespace pipelay {
+
+constexpr int kQuad = 4;
+using Quad = double __attribute__((vector_size(32)));
+
+// Four doubles from v[i] on: a reference, not a value, so that no function passes a 32-byte vector
+// by value (whose ABI differs between the two clones); aligned(8): std::vector aligns its data to
+// 16 bytes only, and may_alias: the arrays are written as doubles.
+using QuadInMemory = double __attribute__((vector_size(32), aligned(8), __may_alias__));
+inline const QuadInMemory& quadAt(const double* v, int i) {
+  return *reinterpret_cast<const QuadInMemory*>(v + i);
+}
+
+inline double total(const Quad& q) { return (q[0] + q[1]) + (q[2] + q[3]); }
+
+}  // namespace pipelay
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PIPELAY_SEA_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PIPELAY_SEA_KERNEL
+#endif
