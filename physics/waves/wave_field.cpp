@@ -230,6 +230,7 @@ RampFactor seaRamp(double duration, double t) {
 WaveField::Scratch& WaveField::scratch() const {
   thread_local Scratch w;
   const std::size_t n = arrays_.size();
+  if (w.theta.size() == n) return w;  // sized for this field already (one field per scene)
   for (std::vector<double>* v : {&w.theta, &w.cos, &w.sin, &w.exponent, &w.c, &w.s}) v->resize(n);
   return w;
 }
