@@ -11,7 +11,8 @@
 // x86-64-v3 (AVX2, FMA), and the dynamic loader picks the clone the processor runs, once per
 // process (target_clones, an ifunc), so the binary still runs on any x86-64. The x86-64-v3 clone
 // fuses a * b + c into one rounding, so its results differ from the baseline's in the last bits.
-// AVX-512 is left out: valgrind, which the tests sometimes run under, does not implement it.
+// AVX-512 is left out: valgrind, which the tests sometimes run under, does not implement it. A
+// build for x86-64-v3 as a whole (CMakeLists.txt, PIPELAY_X86_64_V3) needs no second clone.
 #pragma once
 
 namespace pipelay {
@@ -31,7 +32,7 @@ inline double total(const Quad& q) { return (q[0] + q[1]) + (q[2] + q[3]); }
 
 }  // namespace pipelay
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !(defined(__AVX2__) && defined(__FMA__))
 #define PIPELAY_SEA_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define PIPELAY_SEA_KERNEL
