@@ -31,6 +31,13 @@ bool mpiActive() {
   return initialized && !finalized;
 }
 
+// True while a ParallelSession runs on a one-rank world: the sums and maxima then need no
+// MPI_Allreduce, which costs ~400 instructions even alone, several times per Newton iteration.
+bool& singleRankSession() {
+  static bool single = false;
+  return single;
+}
+
 }  // namespace
 
 ParallelSession::ParallelSession(int* argc, char*** argv) {
@@ -56,9 +63,11 @@ ParallelSession::ParallelSession(int* argc, char*** argv) {
     }
   }
   scopeGuard() = std::make_unique<Tpetra::ScopeGuard>(argc, argv);
+  singleRankSession() = mpiSize() == 1;
 }
 
 ParallelSession::~ParallelSession() {
+  singleRankSession() = false;
   scopeGuard().reset();  // MPI_Finalize
   std::error_code ignored;
   if (!sessionDirectory_.empty()) std::filesystem::remove_all(sessionDirectory_, ignored);
@@ -83,14 +92,14 @@ int mpiSize() {
 }
 
 double globalSum(double local) {
-  if (!mpiActive()) return local;
+  if (singleRankSession() || !mpiActive()) return local;
   double global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   return global;
 }
 
 double globalMax(double local) {
-  if (!mpiActive()) return local;
+  if (singleRankSession() || !mpiActive()) return local;
   double global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   return global;
