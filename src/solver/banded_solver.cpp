@@ -327,7 +327,9 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     if (&matrix != matrix_ || matrix.getCrsGraph().get() != graph_) setUpStructure(matrix);
     source_ = source;
     fwdOp_ = op;
-    useBlockLu_ = blockLu_.usable() && blockLu_.factor(values());
+    // The values array stays put until the next initialize (the contract above): look it up once.
+    values_ = matrix.getLocalMatrixHost().values.data();
+    useBlockLu_ = blockLu_.usable() && blockLu_.factor(values_);
     if (!useBlockLu_) factorBand();
   }
 
@@ -359,16 +361,17 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
                                        const Teuchos::Ptr<const Thyra::SolveCriteria<double>>)
       const override {
     const bool transposed = t != Thyra::NOTRANS;
-    Thyra::assign(X, B);
     if (useBlockLu_ && !solveBlock(transposed, B, X)) {
       // The block LU's answer is not what a backward-stable solve gives: this matrix needs
       // pivoting across blocks. Factor it again with the band LU (which then serves until the next
       // factorisation) and solve from scratch.
       useBlockLu_ = false;
       factorBand();
-      Thyra::assign(X, B);
     }
-    if (!useBlockLu_) solveBand(transposed, X);
+    if (!useBlockLu_) {
+      Thyra::assign(X, B);
+      solveBand(transposed, X);
+    }
     Thyra::SolveStatus<double> status;
     status.solveStatus = Thyra::SOLVE_STATUS_CONVERGED;
     status.achievedTol = 0.0;
@@ -387,8 +390,6 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   // it costs a residual and a solve, and happens only when the check fails.
   static constexpr int kMaxRefinements = 2;
 
-  const double* values() const { return matrix_->getLocalMatrixHost().values.data(); }
-
   void setUpStructure(const CrsMatrix& matrix) {
     const auto local = matrix.getLocalMatrixHost();
     rowOf_ = columnToRow(matrix);
@@ -402,32 +403,46 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
       residual_.assign(n_, 0.0);
   }
 
-  // X (holding B) <- A^-1 B, each column checked (and refined if need be); false when a column
-  // stays above kMaxBackwardError.
+  // X <- A^-1 B, each column checked (and refined if need be); false when a column stays above
+  // kMaxBackwardError. Tpetra vectors (what NOX solves with) are read and written in place: Thyra's
+  // assign and detached views cost more than the block solve itself.
   bool solveBlock(bool transposed, const Thyra::MultiVectorBase<double>& B,
                   const Teuchos::Ptr<Thyra::MultiVectorBase<double>>& X) const {
+    using ThyraTpetraVector = Thyra::TpetraVector<double, CrsMatrix::local_ordinal_type,
+                                                  CrsMatrix::global_ordinal_type,
+                                                  CrsMatrix::node_type>;
+    const auto* bVector = dynamic_cast<const ThyraTpetraVector*>(&B);
+    auto* xVector = dynamic_cast<ThyraTpetraVector*>(X.get());
+    if (bVector != nullptr && xVector != nullptr) {
+      const auto b = bVector->getConstTpetraVector()->getLocalViewHost(Tpetra::Access::ReadOnly);
+      const auto x = xVector->getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite);
+      if (static_cast<int>(x.extent(0)) != n_ || static_cast<int>(b.extent(0)) != n_)
+        throw std::runtime_error("banded solver: vector size mismatch");
+      return solveColumn(transposed, b.data(), x.data());
+    }
     Thyra::ConstDetachedMultiVectorView<double> b(B);
     Thyra::DetachedMultiVectorView<double> x(*X);
     if (x.subDim() != n_ || b.subDim() != n_)
       throw std::runtime_error("banded solver: vector size mismatch");
-    const double* v = values();
-    const auto solve = [&](double* y) {
-      transposed ? blockLu_.solveTransposed(v, y) : blockLu_.solve(v, y);
-    };
-    double* r = residual_.data();
-    for (Teuchos::Ordinal j = 0; j < x.numSubCols(); ++j) {
-      double* xj = x.values() + j * x.leadingDim();
-      const double* bj = b.values() + j * b.leadingDim();
-      solve(xj);
-      for (int step = 0;; ++step) {
-        const double omega = blockLu_.residual(v, bj, xj, transposed, r);
-        if (omega <= kMaxBackwardError) break;
-        if (step == kMaxRefinements || !(omega < 1)) return false;  // omega >= 1: no solution
-        solve(r);  // x <- x + A^-1 (b - A x)
-        for (int k = 0; k < n_; ++k) xj[k] += r[k];
-      }
-    }
+    for (Teuchos::Ordinal j = 0; j < x.numSubCols(); ++j)
+      if (!solveColumn(transposed, b.values() + j * b.leadingDim(), x.values() + j * x.leadingDim()))
+        return false;
     return true;
+  }
+  bool solveColumn(bool transposed, const double* b, double* x) const {
+    const auto solve = [&](double* y) {
+      transposed ? blockLu_.solveTransposed(values_, y) : blockLu_.solve(values_, y);
+    };
+    if (x != b) std::copy(b, b + n_, x);
+    solve(x);
+    double* r = residual_.data();
+    for (int step = 0;; ++step) {
+      const double omega = blockLu_.residual(values_, b, x, transposed, r);
+      if (omega <= kMaxBackwardError) return true;
+      if (step == kMaxRefinements || !(omega < 1)) return false;  // omega >= 1: no solution
+      solve(r);  // x <- x + A^-1 (b - A x)
+      for (int k = 0; k < n_; ++k) x[k] += r[k];
+    }
   }
 
   // The band LU's half-bandwidths and storage, on first use only (for a chain it is never needed).
@@ -491,6 +506,7 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   RCP<const Thyra::LinearOpBase<double>> fwdOp_;
   const CrsMatrix* matrix_ = nullptr;
   const void* graph_ = nullptr;
+  const double* values_ = nullptr;  // the matrix's CSR values, as of initialize
   std::vector<int> rowOf_;
   int n_ = 0;
   BlockTridiagonalLu blockLu_;
