@@ -79,25 +79,48 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The owned values of a NOX vector over Tpetra, read in place (valid while the vector lives). One
+// dynamic_cast per level: Thyra's generic Tpetra extraction tries several types in turn and costs
+// five times as much, which the few norms per Newton iteration used to pay many times over.
+struct OwnedValues {
+  const double* data;
+  size_t size;
+};
+OwnedValues ownedValues(const NOX::Abstract::Vector& v) {
+  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
+  const auto& thyra = dynamic_cast<const NOX::Thyra::Vector&>(v).getThyraVector();
+  const auto& tpetra = dynamic_cast<const ThyraTpetraVector&>(thyra).getConstTpetraVector();
+  // On a host node the view aliases the vector's own storage: its pointer outlives the view.
+  const auto view = tpetra->getLocalViewHost(Tpetra::Access::ReadOnly);
+  return {view.data(), view.extent(0)};
+}
+double* ownedValues(NOX::Thyra::Vector& v) {
+  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
+  auto& thyra = dynamic_cast<ThyraTpetraVector&>(v.getThyraVector());
+  return thyra.getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite).data();
+}
+
 // |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
 // the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
 // cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
+// The sum runs in index order like Tpetra's own norm2, so a single vector gets the same bits.
 double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
-  using HostView = decltype(std::declval<const TVector&>().getLocalViewHost(Tpetra::Access::ReadOnly));
-  std::vector<RCP<const TVector>> vectors;
-  std::vector<HostView> views;
-  std::vector<double> scale;
+  constexpr size_t kMaxTerms = 3;
+  if (terms.size() == 0 || terms.size() > kMaxTerms)
+    throw std::logic_error("pipelay::combinationNorm: 1 to 3 terms");
+  const double* values[kMaxTerms] = {};
+  double scale[kMaxTerms] = {};
+  size_t count = 0, n = 0;
   for (const auto& [c, v] : terms) {
-    const auto& thyra = dynamic_cast<const NOX::Thyra::Vector&>(*v).getThyraVector();
-    vectors.push_back(Converter::getConstTpetraVector(Teuchos::rcpFromRef(thyra)));
-    views.push_back(vectors.back()->getLocalViewHost(Tpetra::Access::ReadOnly));
-    scale.push_back(c);
+    const OwnedValues owned = ownedValues(*v);
+    values[count] = owned.data;
+    n = owned.size;
+    scale[count++] = c;
   }
-  const size_t n = views.front().extent(0);
   double sum = 0;
   for (size_t i = 0; i < n; ++i) {
     double value = 0;
-    for (size_t k = 0; k < views.size(); ++k) value += scale[k] * views[k].data()[i];
+    for (size_t k = 0; k < count; ++k) value += scale[k] * values[k][i];
     sum += value * value;
   }
   return std::sqrt(globalSum(sum));
@@ -314,6 +337,23 @@ class TimedGroup : public NOX::Thyra::Group {
       if (epsilon <= updateTolerance_) problemModel_->expectLastEvaluation();
     }
     return status;
+  }
+
+  // NOX's own vector operations go through Thyra and Kokkos: ~10k instructions for an update or a
+  // norm of a few hundred values, where the arithmetic is a few hundred. These two, called several
+  // times per Newton iteration, do the same arithmetic in place, in the same order (same bits). No
+  // scaling vectors are in use, so there is no scaled solution to update.
+  void computeX(const NOX::Abstract::Group& grp, const NOX::Abstract::Vector& d,
+                double step) override {
+    resetIsValidFlags();
+    const OwnedValues base = ownedValues(grp.getX());
+    const double* direction = ownedValues(d).data;
+    double* x = ownedValues(*x_vec_);
+    for (size_t i = 0; i < base.size; ++i) x[i] = base.data[i] + step * direction[i];
+  }
+  double getNormF() const override {
+    if (!isF()) return NOX::Thyra::Group::getNormF();  // NOX's error for a stale F
+    return combinationNorm({{1.0, f_vec_.get()}});
   }
 
  private:
