@@ -7,10 +7,13 @@
 //    backtracking fallback) are built once in the constructor. A solve only resets the solver to the
 //    new initial guess, so direct solvers refactor numerically only (same W object every time).
 //  - The BlockGraph value layout is Tpetra's local CSR layout (checked when the graph is built), so
-//    problem.evaluate writes the Jacobian straight into W's local values.
+//    problem.evaluate writes the Jacobian straight into W's local values. W stays fill-complete:
+//    Tpetra lets the values of a fill-complete matrix with a static graph change in place through
+//    its local matrix, and a resumeFill/fillComplete pair per evaluation only redid bookkeeping
+//    (~10k instructions, 1 % of a 20-element time step).
 //  - NOX's Thyra group asks for f and for W in separate model evaluations at the same iterate.
 //    During full-step Newton the f evaluation already computes the Jacobian into W's values and the
-//    following W evaluation at the same (bitwise) iterate only completes the fill: one
+//    following W evaluation at the same (bitwise) iterate has nothing left to do: one
 //    problem.evaluate per Newton iteration. Safe because with a full step nothing applies W between
 //    the residual evaluation at x_{k+1} and the Jacobian request at x_{k+1}. The backtracking
 //    fallback, whose trial points would overwrite W needlessly, evaluates f and W separately.
@@ -155,9 +158,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
       xOverlap_ = rcp(new TVector(s.overlapMap));
     }
     W_ = rcp(new Matrix(s.graph));
-    W_->fillComplete();  // values zero; resumeFill/fillComplete on every evaluation from now on
-    fillParams_ = rcp(new Teuchos::ParameterList);
-    fillParams_->set("No Nonlocal Changes", true);
+    W_->fillComplete();  // values zero; stays fill-complete (design notes)
     residualScratch_.resize(s.rowMap->getNodeNumElements());
     nValues_ = W_->getLocalMatrixHost().values.extent(0);
 
@@ -227,13 +228,9 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     if (fOut.is_null()) {  // Jacobian only
       if (fused_ && jacobianAtCachedX_ && W == W_.get() && cachedX_.size() == nx &&
           std::memcmp(cachedX_.data(), x, nx * sizeof(double)) == 0) {
-        W->resumeFill();  // values were written by the residual evaluation at this very iterate
-        W->fillComplete(fillParams_);
-        return;
+        return;  // values were written by the residual evaluation at this very iterate
       }
-      W->resumeFill();
       const bool ok = timedEvaluate(x, residualScratch_.data(), localValues(*W));
-      W->fillComplete(fillParams_);
       jacobianAtCachedX_ = false;
       if (!ok) throw EvaluateFailed();
       return;
@@ -242,9 +239,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     auto f = Converter::getTpetraVector(fOut);
     auto fView = f->getLocalViewHost(Tpetra::Access::OverwriteAll);
     if (W != nullptr) {  // both
-      W->resumeFill();
       const bool ok = timedEvaluate(x, fView.data(), localValues(*W));
-      W->fillComplete(fillParams_);
       jacobianAtCachedX_ = false;
       if (!ok) throw EvaluateFailed();
       return;
@@ -293,7 +288,6 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
   RCP<TVector> xOverlap_;
   RCP<Matrix> W_;
   mutable RCP<Thyra::LinearOpBase<double>> wOp_;
-  RCP<Teuchos::ParameterList> fillParams_;
   mutable std::vector<double> residualScratch_;
   mutable std::vector<double> cachedX_;
   mutable bool jacobianAtCachedX_ = false;
@@ -351,9 +345,24 @@ class TimedGroup : public NOX::Thyra::Group {
     double* x = ownedValues(*x_vec_);
     for (size_t i = 0; i < base.size; ++i) x[i] = base.data[i] + step * direction[i];
   }
+  // |F| is asked for some five times per evaluation (status tests, line search): computed once per
+  // F. F changes only in computeF and in an assignment; everything else that moves x makes isF()
+  // false, and computeF then starts afresh.
   double getNormF() const override {
     if (!isF()) return NOX::Thyra::Group::getNormF();  // NOX's error for a stale F
-    return combinationNorm({{1.0, f_vec_.get()}});
+    if (!normFKnown_) {
+      normF_ = combinationNorm({{1.0, f_vec_.get()}});
+      normFKnown_ = true;
+    }
+    return normF_;
+  }
+  NOX::Abstract::Group::ReturnType computeF() override {
+    if (!isF()) normFKnown_ = false;
+    return NOX::Thyra::Group::computeF();
+  }
+  NOX::Abstract::Group& operator=(const NOX::Abstract::Group& source) override {
+    normFKnown_ = false;
+    return NOX::Thyra::Group::operator=(source);
   }
 
  private:
@@ -361,6 +370,8 @@ class TimedGroup : public NOX::Thyra::Group {
   double* seconds_;
   double updateTolerance_;
   RCP<const NOX::Abstract::Vector> start_;
+  mutable double normF_ = 0;
+  mutable bool normFKnown_ = false;
 };
 
 // ---------------------------------------------------------------------------------------------
