@@ -255,22 +255,32 @@ class BlockTridiagonalLu {
   static Eigen::Map<Vector6d> segment(double* x, int i) { return Eigen::Map<Vector6d>(x + 6 * i); }
 
   // LU with partial pivoting of a in place (pivots and swaps into f); false at a tiny pivot.
+  // Each elimination updates whole rows (three fixed-size packet operations, no loop over a
+  // shrinking column range: that scalar loop was a third of factor()). The columns left of the
+  // pivot then collect round-off residue instead of zeros; they are never read, and the
+  // multipliers, kept apart meanwhile, overwrite them at the end. Columns from the pivot on get
+  // exactly the arithmetic of the textbook loop.
   static bool factorInPlace(Matrix6d& a, NodeFactor& f) {
+    Matrix6d multipliers = Matrix6d::Zero();
     for (int k = 0; k < 6; ++k) {
       int p = k;
       for (int r = k + 1; r < 6; ++r)
         if (std::abs(a(r, k)) > std::abs(a(p, k))) p = r;
       f.swap[k] = p;
-      if (p != k) a.row(k).swap(a.row(p));
+      if (p != k) {
+        a.row(k).swap(a.row(p));
+        multipliers.row(k).swap(multipliers.row(p));
+      }
       const double pivot = a(k, k);
       if (!(std::abs(pivot) > kTinyPivot && std::abs(pivot) < kInfinity)) return false;
       f.inversePivot[k] = 1.0 / pivot;
       for (int r = k + 1; r < 6; ++r) {
         const double m = a(r, k) * f.inversePivot[k];
-        a(r, k) = m;
-        for (int c = k + 1; c < 6; ++c) a(r, c) -= m * a(k, c);
+        multipliers(r, k) = m;
+        a.row(r) -= m * a.row(k);
       }
     }
+    a.triangularView<Eigen::StrictlyLower>() = multipliers;
     return true;
   }
   // X <- St^-1 X for 6 x N right-hand sides X (a Vector6d or a Matrix6d).
