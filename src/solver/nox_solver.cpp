@@ -103,28 +103,41 @@ double* ownedValues(NOX::Thyra::Vector& v) {
   return thyra.getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite).data();
 }
 
+// sum_i (sum_k c_k v_k[i])^2 over n values, k in index order. The term count is a template argument
+// so that the inner loop unrolls (a runtime count cost ~30 instructions per value).
+template <int Terms>
+double squaredCombination(const double* const* v, const double* c, size_t n) {
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double value = c[0] * v[0][i];
+    for (int k = 1; k < Terms; ++k) value += c[k] * v[k][i];
+    sum += value * value;
+  }
+  return sum;
+}
+
 // |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
 // the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
 // cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
 // The sum runs in index order like Tpetra's own norm2, so a single vector gets the same bits.
 double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
   constexpr size_t kMaxTerms = 3;
-  if (terms.size() == 0 || terms.size() > kMaxTerms)
-    throw std::logic_error("pipelay::combinationNorm: 1 to 3 terms");
   const double* values[kMaxTerms] = {};
   double scale[kMaxTerms] = {};
   size_t count = 0, n = 0;
   for (const auto& [c, v] : terms) {
+    if (count == kMaxTerms) throw std::logic_error("pipelay::combinationNorm: at most 3 terms");
     const OwnedValues owned = ownedValues(*v);
     values[count] = owned.data;
     n = owned.size;
     scale[count++] = c;
   }
   double sum = 0;
-  for (size_t i = 0; i < n; ++i) {
-    double value = 0;
-    for (size_t k = 0; k < count; ++k) value += scale[k] * values[k][i];
-    sum += value * value;
+  switch (count) {
+    case 1: sum = squaredCombination<1>(values, scale, n); break;
+    case 2: sum = squaredCombination<2>(values, scale, n); break;
+    case 3: sum = squaredCombination<3>(values, scale, n); break;
+    default: throw std::logic_error("pipelay::combinationNorm: no terms");
   }
   return std::sqrt(globalSum(sum));
 }
