@@ -12,8 +12,9 @@ using Clock = std::chrono::steady_clock;
 // time step's evaluations (a linear solve, a step's bookkeeping: tens of microseconds), shorter
 // than anything a user would notice as a busy core after a run.
 constexpr auto kSpinTime = std::chrono::microseconds(300);
-// Spinning checks the clock and yields the core once every this many pause instructions (~1 us).
-constexpr int kChecksPerYield = 64;
+// A spinning thread looks at the clock (the worker) or yields the core (the owner, waiting for a
+// task the worker runs) once every this many pause instructions (~1 us).
+constexpr int kChecksPerClockRead = 64, kChecksPerYield = 64;
 
 inline void pause() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -76,13 +77,11 @@ void WorkerThread::loop() {
   unsigned seen = 0;
   for (;;) {
     const Clock::time_point sleepAt = Clock::now() + kSpinTime;
+    // No sched_yield here: on a busy machine it hands the core to another process for a whole
+    // time slice, and the owner would run most tasks itself.
     for (int checks = 1; requested_.load() == seen && !stop_.load(); ++checks) {
       pause();
-      if (checks % kChecksPerYield != 0) continue;
-      if (Clock::now() < sleepAt) {
-        std::this_thread::yield();
-        continue;
-      }
+      if (checks % kChecksPerClockRead != 0 || Clock::now() < sleepAt) continue;
       std::unique_lock<std::mutex> lock(mutex_);
       sleeping_ = true;
       wake_.wait(lock, [&] { return requested_.load() != seen || stop_.load(); });

@@ -187,11 +187,13 @@ void StaticProblem::addNodalLoads(const Configuration& trial) {
     if (load.follower) {
       const Eigen::Quaterniond turn = trial.rotation[load.node] * model_.referenceRotation[load.node].inverse();
       const Eigen::Vector3d f = turn * load.force, m = turn * load.moment;
-      r << -f, -m;
+      r.head<3>() = -f;  // not r << -f, -m: GCC 12 then warns of AVX loads Eigen never makes
+      r.tail<3>() = -m;
       K.block<3, 3>(0, 3) = skew(f);
       K.block<3, 3>(3, 3) = skew(m);
     } else {
-      r << -load.force, -load.moment;
+      r.head<3>() = -load.force;
+      r.tail<3>() = -load.moment;
     }
     assembler_.addNode(load.node, r, load.follower ? &K : nullptr);
   }
