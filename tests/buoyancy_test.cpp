@@ -150,7 +150,7 @@ TEST(Buoyancy, ForceWithoutTangentEqualsTheTangentEvaluationsForce) {
 
 TEST(Buoyancy, AnalyticTangentEqualsTheDualNumberOraclesAtRandomStates) {
   // The analytic force and tangent (buoyancy.cpp) against the dual-number implementation
-  // (buoyancy_reference.cpp): the force bit for bit, the tangent to round-off, for every option,
+  // (buoyancy_reference.cpp): the force to a few ulps, the tangent to round-off, for every option,
   // capped or open ends, with and without a rest length, under water, cut by the surface either
   // way (and with a node on it), in air. And the module's use of linearity: the force and tangent
   // of -q_b are exactly -F and -dF.
@@ -172,9 +172,13 @@ TEST(Buoyancy, AnalyticTangentEqualsTheDualNumberOraclesAtRandomStates) {
         const Eigen::Vector3d a2 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
         Matrix12d K, ref, negative;
         const Vector12d F = elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, first, last, o, &K, rest);
-        EXPECT_EQ(F, elementBuoyancyReference(x1, x2, a1, a2, kQb, 0.0, first, last, o, &ref, rest))
-            << label;
-        EXPECT_EQ(F, elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, first, last, o, nullptr, rest)) << label;
+        // The same arithmetic, but the compiler may fuse multiply-adds (x86-64-v3) differently in
+        // the three: equal to a few ulps of the largest component.
+        const Vector12d Fref = elementBuoyancyReference(x1, x2, a1, a2, kQb, 0.0, first, last, o, &ref, rest);
+        const Vector12d Fonly = elementBuoyancy(x1, x2, a1, a2, kQb, 0.0, first, last, o, nullptr, rest);
+        const double scaleF = Fref.cwiseAbs().maxCoeff();
+        EXPECT_LE((F - Fref).cwiseAbs().maxCoeff(), 1e-14 * scaleF) << label;
+        EXPECT_LE((Fonly - Fref).cwiseAbs().maxCoeff(), 1e-14 * scaleF) << label;
         EXPECT_LE((K - ref).cwiseAbs().maxCoeff(), 1e-13 * ref.cwiseAbs().maxCoeff()) << label;
         EXPECT_EQ(elementBuoyancy(x1, x2, a1, a2, -kQb, 0.0, first, last, o, &negative, rest), -F)
             << label;

@@ -339,7 +339,7 @@ TEST(Morison, LoadWithoutDerivativesEqualsTheDerivativeEvaluationsLoad) {
 
 TEST(Morison, AnalyticDerivativesEqualTheDualNumberOraclesAtRandomStates) {
   // The analytic load and derivatives (morison.cpp) against the dual-number implementation
-  // (morison_reference.cpp): the load bit for bit, the derivatives to round-off. Random elements
+  // (morison_reference.cpp): the load to a few ulps, the derivatives to round-off. Random elements
   // and kinematics (gradients included) under water, cut by the surface either way, in air, with
   // and without skin friction, and with zero relative velocity at one node or both.
   std::mt19937 rng(31);
@@ -370,8 +370,12 @@ TEST(Morison, AnalyticDerivativesEqualTheDualNumberOraclesAtRandomStates) {
         Matrix12d Kx, Kv, refKx, refKv;
         const Vector12d F = elementMorison(x1, x2, v1, v2, w1, w2, c, 0.0, &Kx, &Kv);
         const Vector12d ref = elementMorisonReference(x1, x2, v1, v2, w1, w2, c, 0.0, &refKx, &refKv);
-        EXPECT_EQ(F, ref) << label;
-        EXPECT_EQ(elementMorison(x1, x2, v1, v2, w1, w2, c, 0.0, nullptr, nullptr), ref) << label;
+        // The same arithmetic, but the compiler may fuse multiply-adds (x86-64-v3) differently in
+        // the three: equal to a few ulps of the largest component.
+        const double scaleF = ref.cwiseAbs().maxCoeff();
+        EXPECT_LE((F - ref).cwiseAbs().maxCoeff(), 1e-14 * scaleF) << label;
+        const Vector12d residualOnly = elementMorison(x1, x2, v1, v2, w1, w2, c, 0.0, nullptr, nullptr);
+        EXPECT_LE((residualOnly - ref).cwiseAbs().maxCoeff(), 1e-14 * scaleF) << label;
         const double scaleX = refKx.cwiseAbs().maxCoeff(), scaleV = refKv.cwiseAbs().maxCoeff();
         EXPECT_LE((Kx - refKx).cwiseAbs().maxCoeff(), 1e-13 * scaleX) << label;
         EXPECT_LE((Kv - refKv).cwiseAbs().maxCoeff(), 1e-13 * scaleV) << label;
