@@ -37,9 +37,9 @@ const char* kUsage =
     "                 nodes.csv, elements.csv, convergence.csv and VTK frames (.pvd) for ParaView\n"
     "  --overwrite    allow writing into an output folder that already holds files\n"
     "  --quiet        no progress lines, only the summary\n"
-    "  --cores N      1 or 2: evaluate the model on this many threads (default: 2 when the\n"
-    "                 process runs alone, without mpirun, and may use two CPUs; else 1). The\n"
-    "                 results are the same, bit for bit\n"
+    "  --cores N      1 or 2: evaluate the model on this many threads (default: 2 for 100\n"
+    "                 elements or more when the process runs alone, without mpirun, and may\n"
+    "                 use two CPUs; else 1). The results are the same, bit for bit\n"
     "  --restart CHECKPOINT\n"
     "                 resume from a checkpoint (OUTDIR/checkpoints/*.h5: one at the end of every\n"
     "                 stage, and inside dynamic stages with checkpoint_every/checkpoint_interval):\n"
@@ -59,10 +59,16 @@ struct Options {
   int threads = 0;  // 0: the default (defaultThreads)
 };
 
-// Two threads when this process is the only rank and may run on two CPUs: the second evaluates
-// half of the model (StaticProblem). Under mpirun the ranks already share the cores.
-int defaultThreads() {
-  if (pipelay::mpiSize() > 1) return 1;
+// Two threads when this process is the only rank, may run on two CPUs, and the model is large
+// enough: the second evaluates half of the model (StaticProblem). Under mpirun the ranks already
+// share the cores. On small models the hand-over and the cache lines that travel between the cores
+// cost what the second core saves: the paper's 20-element J-lay ran its 180 s in 0.365 s on one
+// thread and 0.39 s on two (2-core EPYC); 200 elements took 1.2-1.5 ms per step on two, 1.6-1.7
+// on one.
+constexpr int kElementsForTwoThreads = 100;
+
+int defaultThreads(const pipelay::Model& model) {
+  if (pipelay::mpiSize() > 1 || model.elementCount() < kElementsForTwoThreads) return 1;
   cpu_set_t cpus;
   if (sched_getaffinity(0, sizeof cpus, &cpus) != 0) return 1;
   return CPU_COUNT(&cpus) >= 2 ? 2 : 1;
@@ -169,7 +175,7 @@ int main(int argc, char** argv) {
       run.fromStage = options.fromStage;
     }
     pipelay::StageRunner runner(scene, model, timers,
-                                options.threads > 0 ? options.threads : defaultThreads());
+                                options.threads > 0 ? options.threads : defaultThreads(model));
     const auto lines = runner.run(run);
     if (root) {
       std::printf("nodes: %d\nelements: %d\n", model.nodeCount(), model.elementCount());

@@ -18,7 +18,9 @@
 
 namespace pipelay {
 
-class Assembler : public ContributionSink {
+// Cache-line aligned: StaticProblem fills two of them on two threads at once, and the totals each
+// updates at every contribution must not share a line with the other's fields.
+class alignas(64) Assembler : public ContributionSink {
  public:
   explicit Assembler(const DofMap& map);
   // Zeroes the outputs and directs the following contributions into them. jacobian may be null.

@@ -46,7 +46,8 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
       worker_(threads > 1 ? std::make_unique<WorkerThread>() : nullptr),
       rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
   for (const auto& module : modules_) {
-    inSecondShare_.push_back(module->name() != "beam");
+    const std::string& name = module->name();
+    inSecondShare_.push_back(name != "beam" && name != "gravity" && name != "line_load");
     moduleTime_.push_back(&timers_.entry("module " + module->name()));
   }
   refreshElements();
@@ -134,7 +135,7 @@ void StaticProblem::addSecondShare(const EvaluationContext& context, double* ste
     ScopedTimer timer(*moduleTime_[m]);
     modules_[m]->addContributions(context, secondAssembler_);
   }
-  // Here, not in the first share: a step-end module is in this share too (the beam is not one),
+  // Here, not in the first share: the step-end modules (contact) are in this share too,
   // and one module is never evaluated on two threads at once.
   if (stepEndResidual) assembleStepEnd(context.configuration, stepEndResidual, stepEndJacobian);
 }
@@ -147,9 +148,11 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
                                   moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
   secondResidual_.resize(kDofPerNode * map_.graph.ownedCount());
   if (jacobian) secondJacobian_.resize(36 * static_cast<size_t>(map_.graph.blockCount()));
-  secondAssembler_.start(secondResidual_.data(), jacobian ? secondJacobian_.data() : nullptr,
-                         &rotationTangent_);
+  // The second share zeroes its outputs itself: zeroed here, their cache lines would move to the
+  // worker's core and back.
   const std::function<void()> secondShare = [&] {
+    secondAssembler_.start(secondResidual_.data(), jacobian ? secondJacobian_.data() : nullptr,
+                           &rotationTangent_);
     addSecondShare(context, stepEndResidual, stepEndJacobian);
   };
   if (worker_) worker_->start(secondShare);

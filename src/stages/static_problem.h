@@ -65,10 +65,10 @@ std::vector<ElementMass> elementMasses(const Model& model, bool consistent);
 // The lumped mass per node, [m m m j j j].
 std::vector<Vector6d> lumpedMass(const Model& model);
 
-// An evaluation is gathered in two shares, summed at the end: the beam's (with the nodal loads) and
-// every other module's (with the step-end part S). With threads = 2 the second share runs on a
-// worker thread at the same time as the first; on the J-lay scenes the two cost about the same
-// (beam 18 %, water, gravity and seabed 20 % of a run). The shares are summed in the same order
+// An evaluation is gathered in two shares, summed at the end: the pipe's own forces (beam, gravity,
+// line loads, nodal loads) and the environment's (water, seabed: every other module, with the
+// step-end part S). With threads = 2 the second share runs on a worker thread at the same time as
+// the first; on the paper's J-lay the two cost about the same (0.078 and 0.073 s of a 180 s lay). The shares are summed in the same order
 // either way, so the results do not depend on the number of threads, bit for bit.
 class StaticProblem : public NonlinearProblem {
  public:

@@ -10,7 +10,8 @@ namespace pipelay {
 
 class Timers {
  public:
-  struct Entry {
+  // Cache-line aligned: two threads update different entries at the same time (see entry()).
+  struct alignas(64) Entry {
     double seconds = 0;
     long long calls = 0;
   };
