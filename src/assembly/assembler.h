@@ -29,7 +29,7 @@ class alignas(64) Assembler : public ContributionSink {
   void start(double* residual, double* jacobian, const std::vector<Eigen::Matrix3d>* rotationTangent);
   // Adds what `other` has gathered since its start() (into outputs of the same shape: both or
   // neither with a Jacobian) to this one's outputs: the share of an evaluation gathered on another
-  // thread. Before finish(), which T must see the sum for.
+  // thread. Before finish(), which T must see the sum for, unless `other` is finished too.
   void add(const Assembler& other);
   // Once every contribution is in: the rotation columns of the Jacobian times T (contributions are
   // summed with respect to spins first, so T multiplies each block once, not once per module).

@@ -130,13 +130,14 @@ Configuration StaticProblem::applyIncrement(const std::vector<double>& increment
 
 void StaticProblem::addSecondShare(const EvaluationContext& context, double* stepEndResidual,
                                    double* stepEndJacobian) {
+  // With stepEndResidual the step-end modules (contact, all in this share) give S alone, which
+  // assemble() adds to F: each module is evaluated once per evaluation.
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!inSecondShare_[m] || !active(*modules_[m])) continue;
+    if (stepEndResidual && modules_[m]->actsAtStepEnd()) continue;
     ScopedTimer timer(*moduleTime_[m]);
     modules_[m]->addContributions(context, secondAssembler_);
   }
-  // Here, not in the first share: the step-end modules (contact) are in this share too,
-  // and one module is never evaluated on two threads at once.
   if (stepEndResidual) assembleStepEnd(context.configuration, stepEndResidual, stepEndJacobian);
 }
 
@@ -176,6 +177,7 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   if (error) std::rethrow_exception(error);
   assembler_.add(secondAssembler_);
   assembler_.finish();
+  if (stepEndResidual) assembler_.add(stepEndAssembler_);  // S, whose T is applied already
   // Mass-proportional damping is linear in the increments (velocities from Newmark): no T.
   if (massDamping_ > 0)
     addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);

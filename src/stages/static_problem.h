@@ -140,8 +140,9 @@ class StaticProblem : public NonlinearProblem {
   ElementResults elementResults(const Configuration& configuration) const;
 
  private:
-  // F (and K when jacobian is not null) at `trial` into the owned rows; with stepEndResidual, also
-  // the part S of the step-end modules (assembleStepEnd) into it and stepEndJacobian.
+  // F (and K when jacobian is not null) at `trial` into the owned rows; with stepEndResidual, the
+  // step-end modules' part S of F (and K_S) also into stepEndResidual (stepEndJacobian), from the
+  // same single evaluation of those modules.
   void assemble(const Configuration& trial, double* residual, double* jacobian,
                 double* stepEndResidual = nullptr, double* stepEndJacobian = nullptr);
   // The modules of the second share into secondAssembler_ (see the class comment), and S when
