@@ -97,10 +97,6 @@ class PhysicsModule {
   // time the step solves for: a module may prepare what stays fixed during the step (the sea at
   // that time, say). Evaluations at another time must not rely on it.
   virtual void beginStep(const EvaluationContext&) {}
-  // The predicted increment of a time step (6 per global node, from the context's state, the
-  // step's start): a module whose force is stiff against the extrapolated motion (contact) may
-  // predict better. Only the Newton iterations' start changes, not the solution.
-  virtual void adjustPredictor(const EvaluationContext&, std::vector<double>& /*increment*/) const {}
   // Result columns for output; most modules report nothing.
   virtual void addElementResults(const EvaluationContext&, ElementResults&) const {}
   // Called on a converged state: why it lies outside what the module models faithfully (empty

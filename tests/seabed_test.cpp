@@ -181,41 +181,5 @@ TEST(Seabed, PipeOnASlopedPlaneIsPushedAlongItsNormal) {
   EXPECT_NEAR(c.force.norm(), 1e8 * (0.161925 - normal.dot(Eigen::Vector3d(0, 0, 0.1))), 1e-3);
 }
 
-TEST(Seabed, PredictorKeepsNodesOnTheBedAlongTheNormal) {
-  // A 5 % sloped bed; node 0 presses into it, node 1 is 6 m above. The predicted increment of
-  // the node in contact loses its normal part (the rest stays), the free node's is left alone.
-  Model model;
-  PipeSection section;
-  section.outerDiameter = 0.32385;
-  section.wallThickness = 0.0175;
-  section.youngsModulus = 207e9;
-  section.poissonRatio = 0.3;
-  section.density = 7850;
-  section.deriveStiffness();
-  model.sections.push_back(section);
-  model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.85), Eigen::Vector3d(0, 8, -43.85),
-                        {10.0});
-  Environment environment;
-  environment.waterDepth = 50;
-  ModuleParameters p;
-  p.set("penalty", 1.0e8);
-  p.set("axial_friction", 0.0);
-  p.set("lateral_friction", 0.5);
-  p.set("plane_point", Eigen::Vector3d(0, 0, -50));
-  p.set("plane_normal", Eigen::Vector3d(0, -0.05, 1));
-  const Seabed seabed(p, model, environment);
-  const Configuration start = Configuration::reference(model);
-  const std::vector<int> elements{0};
-  const EvaluationContext context{model, start, environment, elements, 1.0};
-  std::vector<double> increment{0.01, 0.02, 0.03, 0.1, 0.2, 0.3, 0.01, 0.02, 0.03, 0.1, 0.2, 0.3};
-  const std::vector<double> predicted = increment;
-  seabed.adjustPredictor(context, increment);
-  const Eigen::Vector3d normal = Eigen::Vector3d(0, -0.05, 1).normalized();
-  const Eigen::Map<const Eigen::Vector3d> d0(increment.data()), p0(predicted.data());
-  EXPECT_NEAR(normal.dot(d0), 0, 1e-15);
-  EXPECT_NEAR((d0 - p0).cross(normal).norm(), 0, 1e-15);  // only the normal part went
-  for (int i = 3; i < 12; ++i) EXPECT_EQ(increment[i], predicted[i]) << i;
-}
-
 }  // namespace
 }  // namespace pipelay

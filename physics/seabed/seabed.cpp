@@ -178,22 +178,6 @@ void Seabed::addContributions(const EvaluationContext& c, ContributionSink& sink
   }
 }
 
-// The step's predictor extrapolates every node with its Newmark rates (h v + h^2 a / 2). On the
-// bed those rates are HHT's decaying, sign-alternating remnant of the stiff penalty mode: they move
-// a resting node 1e-4 - 1e-3 m along the normal, 10-100 times its penetration, while the converged
-// increment is ~1e-6 m. A node lifted off that way has no contact stiffness in the first tangent,
-// so Newton drops it millimetres into the bed (1e5 - 6e5 N on it); that was the 4th and 5th
-// iteration of nearly every such step of the dynamic J-lay. A node that stays put along the normal
-// starts within ~100 N of its converged contact force.
-void Seabed::adjustPredictor(const EvaluationContext& c, std::vector<double>& increment) const {
-  for (int n = 0; n < c.model.nodeCount(); ++n) {
-    if (!contactAt(c, n).touching) continue;
-    const Eigen::Vector3d normal = surface_.planeUnder(c.configuration.position[n]).normal;
-    Eigen::Map<Eigen::Vector3d> d(increment.data() + 6 * n);
-    d -= normal.dot(d) * normal;
-  }
-}
-
 void Seabed::commit(const EvaluationContext& c) {
   for (int n = 0; n < c.model.nodeCount(); ++n) {
     const NodeContact contact = contactAt(c, n);

@@ -80,8 +80,6 @@ class Seabed : public PhysicsModule {
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
   bool actsAtStepEnd() const override { return true; }  // contact: see PhysicsModule
   void commit(const EvaluationContext& context) override;
-  // A node in contact at the step's start: no motion along the seabed's normal (see seabed.cpp).
-  void adjustPredictor(const EvaluationContext& start, std::vector<double>& increment) const override;
   // The friction anchors and directions of every node.
   void saveState(ModuleState& state) const override;
   void restoreState(const ModuleState& state) override;

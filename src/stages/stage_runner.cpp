@@ -472,7 +472,6 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     for (int n = 0; n < model_.nodeCount(); ++n)
       Eigen::Map<Vector6d>(predictor.data() + 6 * n) =
           h * configuration_.velocity[n] + 0.5 * h * h * configuration_.acceleration[n];
-    problem_.adjustPredictor(predictor);
     std::vector<double> x = problem_.initialIncrement(&predictor, true);
     SolveReport report = solver_->solve(x);
     timers_.add("solver linear", report.linearSolveSeconds);

@@ -424,12 +424,6 @@ void StaticProblem::commit(const Configuration& configuration) {
     if (active(*module)) module->commit(context);
 }
 
-void StaticProblem::adjustPredictor(std::vector<double>& increment) const {
-  const EvaluationContext context{model_, start_, environment_, allElements_, moduleLoadFactor_};
-  for (const auto& module : modules_)
-    if (active(*module)) module->adjustPredictor(context, increment);
-}
-
 void StaticProblem::addSummary(const Configuration& configuration,
                                const std::vector<Vector6d>& reactions,
                                std::vector<SummaryLine>& lines) const {

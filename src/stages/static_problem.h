@@ -124,8 +124,6 @@ class StaticProblem : public NonlinearProblem {
                                   const std::vector<double>* force = nullptr);
   // Lets every module's history move on to an accepted configuration.
   void commit(const Configuration& configuration);
-  // Every module's correction of a time step's predicted increment (6 per global node).
-  void adjustPredictor(std::vector<double>& increment) const;
   // Every module's summary figures at a configuration.
   void addSummary(const Configuration& configuration, const std::vector<Vector6d>& reactions,
                   std::vector<SummaryLine>& lines) const;
