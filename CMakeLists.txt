@@ -20,8 +20,8 @@ find_package(Trilinos 13.2 REQUIRED COMPONENTS NOX Belos Tpetra Stratimikos Thyr
 
 # Wider vectors where the build machine has them: x86-64-v3 (AVX2, FMA) cuts the instructions of a
 # J-lay time step by a fifth (Eigen's fixed-size products, the sea's component loops, the LU). The
-# code is built on the machine that runs it (tools/setup.sh); without AVX2 and FMA the check fails
-# and the build stays generic x86-64. Not -march=native: valgrind (callgrind, the way the costs in
+# code is built on the machine that runs it (tools/setup.sh); on a processor without all of
+# x86-64-v3 (AVX2, FMA, BMI2, ...) the check fails and the build stays generic x86-64. Not -march=native: valgrind (callgrind, the way the costs in
 # README are measured) cannot run AVX-512.
 option(PIPELAY_X86_64_V3 "Build for x86-64-v3 (AVX2, FMA) when the build machine supports it" ON)
 if(PIPELAY_X86_64_V3)
@@ -30,7 +30,7 @@ if(PIPELAY_X86_64_V3)
   check_cxx_source_runs([[
     int main() {
       __builtin_cpu_init();
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 0 : 1;
+      return __builtin_cpu_supports("x86-64-v3") ? 0 : 1;
     }]] PIPELAY_HAS_X86_64_V3)
   unset(CMAKE_REQUIRED_FLAGS)
   if(PIPELAY_HAS_X86_64_V3)

@@ -154,5 +154,70 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
   expectJacobianMatchesDifferences(problem, map.graph, x);
 }
 
+// Two threads: the same residual and Jacobian as one, bit for bit, in a time step with the seabed
+// (the second share, with the step-end part) beside the beam and gravity (the first); and an
+// element that leaves its range (the beam throws std::domain_error while the worker evaluates the
+// seabed) makes the iterate unusable on both, after which the next evaluation works.
+TEST(StaticProblem, TwoThreadsEvaluateLikeOneAndReportAnUnusableIterate) {
+  Model model;
+  PipeSection section;
+  section.outerDiameter = 0.32385;
+  section.wallThickness = 0.0175;
+  section.youngsModulus = 207e9;
+  section.poissonRatio = 0.3;
+  section.density = 7850;
+  section.deriveStiffness();
+  model.sections.push_back(section);
+  model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86), Eigen::Vector3d(12, 0, -49.86),
+                        {3.0, 4.0, 2.0, 3.0});
+  Environment environment;
+  environment.waterDepth = 50;
+  ModuleParameters seabed;
+  seabed.set("penalty", 1.0e6);
+  seabed.set("axial_friction", 0.3);
+  seabed.set("lateral_friction", 0.5);
+  std::vector<std::unique_ptr<PhysicsModule>> modules;
+  modules.push_back(std::make_unique<CorotationalBeam>());
+  modules.push_back(std::make_unique<Gravity>());
+  modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  const DofMap map = DofMap::build(model, 0, 1);
+  Timers timers;
+  StaticProblem one(model, environment, modules, map, timers, 1);
+  StaticProblem two(model, environment, modules, map, timers, 2);
+  TimeStep step;
+  step.dt = 0.05;
+  step.alpha = -0.3;
+  step.time = 0.05;
+  step.previousForce.assign(6 * model.nodeCount(), 100.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Configuration start = Configuration::reference(model);
+  for (int n = 0; n < model.nodeCount(); ++n) start.position[n].z() += 0.05 * u(rng);
+  for (StaticProblem* p : {&one, &two}) {
+    p->setDynamics(false, 0, 0);
+    p->setTimeStep(&step);
+    p->setStep(start, 1.0, {}, {});
+  }
+  const int n = 6 * model.nodeCount(), values = 36 * map.graph.blockCount();
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = 0.01 * u(rng);
+  std::vector<double> r1(n), r2(n), J1(values), J2(values);
+  for (int k = 0; k < 50; ++k) {  // again and again: the worker takes some, the owner others
+    ASSERT_TRUE(one.evaluate(x.data(), r1.data(), J1.data()));
+    ASSERT_TRUE(two.evaluate(x.data(), r2.data(), J2.data()));
+    ASSERT_EQ(r1, r2) << "evaluation " << k;
+    ASSERT_EQ(J1, J2) << "evaluation " << k;
+    ASSERT_TRUE(two.evaluate(x.data(), r2.data(), nullptr));
+    ASSERT_EQ(r1, r2) << "residual-only evaluation " << k;
+  }
+  std::vector<double> far = x;
+  far[6] = 1e300;  // node 1 that far away: the element's geometry overflows
+  EXPECT_FALSE(one.evaluate(far.data(), r1.data(), J1.data()));
+  EXPECT_FALSE(two.evaluate(far.data(), r2.data(), J2.data()));
+  ASSERT_TRUE(two.evaluate(x.data(), r2.data(), J2.data()));
+  ASSERT_TRUE(one.evaluate(x.data(), r1.data(), J1.data()));
+  EXPECT_EQ(r1, r2);
+}
+
 }  // namespace
 }  // namespace pipelay

@@ -14,7 +14,7 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kSpinTime = std::chrono::microseconds(300);
 // A spinning thread looks at the clock (the worker) or yields the core (the owner, waiting for a
 // task the worker runs) once every this many pause instructions (~1 us).
-constexpr int kChecksPerClockRead = 64, kChecksPerYield = 64;
+constexpr unsigned kChecksPerClockRead = 64, kChecksPerYield = 64;
 
 inline void pause() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -61,7 +61,7 @@ void WorkerThread::finish() {
     (*task)();
     return;
   }
-  for (int checks = 1; finished_.load() != id; ++checks) {
+  for (unsigned checks = 1; finished_.load() != id; ++checks) {
     pause();
     if (checks % kChecksPerYield == 0) std::this_thread::yield();
   }
@@ -79,7 +79,7 @@ void WorkerThread::loop() {
     const Clock::time_point sleepAt = Clock::now() + kSpinTime;
     // No sched_yield here: on a busy machine it hands the core to another process for a whole
     // time slice, and the owner would run most tasks itself.
-    for (int checks = 1; requested_.load() == seen && !stop_.load(); ++checks) {
+    for (unsigned checks = 1; requested_.load() == seen && !stop_.load(); ++checks) {
       pause();
       if (checks % kChecksPerClockRead != 0 || Clock::now() < sleepAt) continue;
       std::unique_lock<std::mutex> lock(mutex_);

@@ -5,8 +5,8 @@
 // microseconds: waking a sleeping thread through the kernel costs about as much, so the worker
 // spins (with the CPU's pause hint) for a while after each task and only then sleeps. On a machine
 // whose cores are busy with other processes the worker may not run for milliseconds: when the
-// owner comes for the result of a task the worker has not begun, it runs the task itself, so that
-// two threads are never slower than one by more than the hand-over.
+// owner comes for the result of a task the worker has not begun, it runs the task itself. (A worker
+// descheduled in the middle of a task still makes the owner wait.)
 #pragma once
 
 #include <atomic>

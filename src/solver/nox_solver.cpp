@@ -119,7 +119,8 @@ double squaredCombination(const double* const* v, const double* c, size_t n) {
 // |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
 // the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
 // cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
-// The sum runs in index order like Tpetra's own norm2, so a single vector gets the same bits.
+// The sum runs in index order like Tpetra's own norm2 (whose bits it matches but for the fused
+// multiply-adds of an x86-64-v3 build).
 double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
   constexpr size_t kMaxTerms = 3;
   const double* values[kMaxTerms] = {};
@@ -348,10 +349,12 @@ class TimedGroup : public NOX::Thyra::Group {
 
   // NOX's own vector operations go through Thyra and Kokkos: ~10k instructions for an update or a
   // norm of a few hundred values, where the arithmetic is a few hundred. These two, called several
-  // times per Newton iteration, do the same arithmetic in place, in the same order (same bits). No
-  // scaling vectors are in use, so there is no scaled solution to update.
+  // times per Newton iteration, do the same arithmetic in place, in the same order (the same bits
+  // but for fused multiply-adds, and exactly for full steps). A group with scaling vectors (none
+  // here) also updates its scaled solution: NOX's own computeX then.
   void computeX(const NOX::Abstract::Group& grp, const NOX::Abstract::Vector& d,
                 double step) override {
+    if (!right_weight_vec_.is_null()) return NOX::Thyra::Group::computeX(grp, d, step);
     resetIsValidFlags();
     const OwnedValues base = ownedValues(grp.getX());
     const double* direction = ownedValues(d).data;

@@ -41,14 +41,16 @@ std::vector<Vector6d> lumpedMass(const Model& model) {
 StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const std::vector<std::unique_ptr<PhysicsModule>>& modules,
                              const DofMap& map, Timers& timers, int threads)
-    : model_(model), environment_(environment), modules_(modules), map_(map), timers_(timers),
+    : model_(model), environment_(environment), modules_(modules), map_(map),
       assembler_(map), stepEndAssembler_(map), secondAssembler_(map),
       worker_(threads > 1 ? std::make_unique<WorkerThread>() : nullptr),
       rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
   for (const auto& module : modules_) {
-    const std::string& name = module->name();
-    inSecondShare_.push_back(name != "beam" && name != "gravity" && name != "line_load");
-    moduleTime_.push_back(&timers_.entry("module " + module->name()));
+    const std::string name = module->name();
+    const bool pipesOwn = name == "beam" || name == "gravity" || name == "line_load";
+    // A step-end module must sit in the share that assembles S, or it would enter F twice.
+    inSecondShare_.push_back(!pipesOwn || module->actsAtStepEnd());
+    moduleTime_.push_back(&timers.entry("module " + name));
   }
   refreshElements();
 }
@@ -150,11 +152,17 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   secondResidual_.resize(kDofPerNode * map_.graph.ownedCount());
   if (jacobian) secondJacobian_.resize(36 * static_cast<size_t>(map_.graph.blockCount()));
   // The second share zeroes its outputs itself: zeroed here, their cache lines would move to the
-  // worker's core and back.
-  const std::function<void()> secondShare = [&] {
-    secondAssembler_.start(secondResidual_.data(), jacobian ? secondJacobian_.data() : nullptr,
-                           &rotationTangent_);
-    addSecondShare(context, stepEndResidual, stepEndJacobian);
+  // worker's core and back. No T: the shares are summed first (finish() below).
+  struct Arguments {
+    const EvaluationContext& context;
+    bool jacobian;
+    double *stepEndResidual, *stepEndJacobian;
+  } arguments{context, jacobian != nullptr, stepEndResidual, stepEndJacobian};
+  // Two pointers: small enough for std::function to hold without allocating.
+  const std::function<void()> secondShare = [this, &arguments] {
+    secondAssembler_.start(secondResidual_.data(),
+                           arguments.jacobian ? secondJacobian_.data() : nullptr, nullptr);
+    addSecondShare(arguments.context, arguments.stepEndResidual, arguments.stepEndJacobian);
   };
   if (worker_) worker_->start(secondShare);
   // The first share. The worker reads `context` and must be waited for even when this throws.
@@ -170,10 +178,15 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   } catch (...) {
     error = std::current_exception();
   }
-  if (worker_)
-    worker_->finish();
-  else if (!error)
-    secondShare();
+  // The first share's failure wins, on one thread as on two (the second share is not run then).
+  try {
+    if (worker_)
+      worker_->finish();
+    else if (!error)
+      secondShare();
+  } catch (...) {
+    if (!error) error = std::current_exception();
+  }
   if (error) std::rethrow_exception(error);
   assembler_.add(secondAssembler_);
   assembler_.finish();
@@ -333,7 +346,7 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
   const int owned = kDofPerNode * g.ownedCount();
   if (stepEnd) {
     stepEndResidual_.resize(owned);
-    stepEndJacobian_.resize(jacobian ? 36 * static_cast<size_t>(g.blockCount()) : 0);
+    if (jacobian) stepEndJacobian_.resize(36 * static_cast<size_t>(g.blockCount()));
   }
   try {
     assemble(trial_, residual, jacobian, stepEnd ? stepEndResidual_.data() : nullptr,
@@ -349,7 +362,7 @@ bool StaticProblem::evaluate(const double* x, double* residual, double* jacobian
       const double alpha = timeStep_->alpha;
       for (int i = 0; i < owned; ++i) residual[i] -= alpha * (stepEndResidual_[i] - stepEndStart_[i]);
       if (jacobian)
-        for (size_t i = 0; i < stepEndJacobian_.size(); ++i) jacobian[i] -= alpha * stepEndJacobian_[i];
+        for (int i = 0; i < 36 * g.blockCount(); ++i) jacobian[i] -= alpha * stepEndJacobian_[i];
     }
   }
 

@@ -68,8 +68,10 @@ std::vector<Vector6d> lumpedMass(const Model& model);
 // An evaluation is gathered in two shares, summed at the end: the pipe's own forces (beam, gravity,
 // line loads, nodal loads) and the environment's (water, seabed: every other module, with the
 // step-end part S). With threads = 2 the second share runs on a worker thread at the same time as
-// the first; on the paper's J-lay the two cost about the same (0.078 and 0.073 s of a 180 s lay). The shares are summed in the same order
-// either way, so the results do not depend on the number of threads, bit for bit.
+// the first: on the paper's J-lay the two cost about the same (0.078 and 0.073 s of the 180 s lay,
+// which at 20 elements runs on one thread all the same: see src/app/main.cpp). The shares are
+// summed in the same order either way, so the results do not depend on the number of threads,
+// bit for bit.
 class StaticProblem : public NonlinearProblem {
  public:
   StaticProblem(const Model& model, const Environment& environment,
@@ -170,7 +172,6 @@ class StaticProblem : public NonlinearProblem {
   const Environment& environment_;
   const std::vector<std::unique_ptr<PhysicsModule>>& modules_;
   const DofMap& map_;
-  Timers& timers_;
   Assembler assembler_;
   Assembler stepEndAssembler_;  // the part of F that acts at a time step's end
   // The second share of an evaluation, its outputs, and the thread it runs on (null: the caller's).
