@@ -67,20 +67,23 @@ void Assembler::finish() {
 
 void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) {
   const int nodes[2] = {nodeA, nodeB};
-  // Row-major like the Jacobian's values: each block row is then six contiguous values on both
-  // sides (the column-major tangent would be read with a stride of 12).
-  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> K;
   const bool withTangent = tangent && jacobian_;
-  if (withTangent) K = *tangent;
+  const BlockGraph& g = map_.graph;
   for (int i = 0; i < 2; ++i) {
     const int r = map_.ownedIndex[nodes[i]];
     if (r < 0) continue;
     Eigen::Map<Vector6d>(residual_ + 6 * r) += residual.segment<6>(6 * i);
     scale_.forceSquared += residual.segment<6>(6 * i).squaredNorm();
     if (!withTangent) continue;
+    // Straight from the column-major tangent into the row-major block: a copy into a row-major
+    // 12 x 12 first (contiguous rows on both sides) cost more than the strided reads it saved.
+    const int first = g.rowStart[r], stride = 6 * (g.rowStart[r + 1] - first);
     for (int j = 0; j < 2; ++j) {
-      const int column = map_.overlapIndex[nodes[j]];
-      addBlock(r, map_.blockOf(r, column), K.data() + 6 * (12 * i + j), 12);
+      const int k = map_.blockOf(r, map_.overlapIndex[nodes[j]]);
+      double* J = jacobian_ + 36 * static_cast<long>(first) + 6 * (k - first);
+      const double* T = tangent->data() + 12 * 6 * j + 6 * i;  // column-major, 12 rows apart
+      for (int b = 0; b < 6; ++b)
+        for (int a = 0; a < 6; ++a) J[a * stride + b] += T[12 * b + a];
     }
   }
 }
