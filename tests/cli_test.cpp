@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "test_files.h"
@@ -91,6 +92,42 @@ TEST(Cli, RefusesToOverwriteResultsWithoutFlag) {
   EXPECT_EQ(fs::last_write_time(nodes), written);
   EXPECT_EQ(run(kBinary + " --quiet --overwrite " + scene("cantilever_roll_up.yaml") + " -o " +
                 out.string()).status, 0);
+}
+
+// The summary without its "time ..." lines (wall times differ from run to run) and its folder.
+std::string figures(const std::string& output) {
+  std::string out, line;
+  for (char c : output) {
+    line += c;
+    if (c != '\n') continue;
+    if (line.rfind("time ", 0) != 0 && line.rfind("results: ", 0) != 0) out += line;
+    line.clear();
+  }
+  return out;
+}
+
+TEST(Cli, CoresChoosesOneOrTwoThreadsWithTheSameResults) {
+  const Result bad = run(kBinary + " --cores 3 " + scene("hanging_pipe_catenary.yaml"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("--cores needs 1 or 2, not '3'"), std::string::npos) << bad.output;
+  std::string summary[2];
+  for (int cores = 1; cores <= 2; ++cores) {
+    const fs::path out = freshFolder("cores" + std::to_string(cores));
+    const Result r = run(kBinary + " --quiet --cores " + std::to_string(cores) + " " +
+                         scene("hanging_pipe_catenary.yaml") + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    summary[cores - 1] = figures(r.output);
+  }
+  EXPECT_NE(summary[0].find("reaction pipe.start Fz: "), std::string::npos) << summary[0];
+  EXPECT_EQ(summary[0], summary[1]);  // every figure to the last printed digit
+  const auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const fs::path tmp = fs::temp_directory_path();
+  const std::string nodes = text(tmp / "pipelay_cli_cores1" / "02_slacken" / "nodes.csv");
+  EXPECT_FALSE(nodes.empty());
+  EXPECT_EQ(nodes, text(tmp / "pipelay_cli_cores2" / "02_slacken" / "nodes.csv"));
 }
 
 TEST(Cli, SummaryReportsFiguresAndWhereTimeWent) {

@@ -1,6 +1,7 @@
 // pipelay: statics (and, later, dynamics) of an offshore pipeline from the vessel to the seabed.
 //
-//   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet] [--cores N]   run a scene
+//   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]   run a scene
+//           [--cores N]                                       ... on 1 or 2 threads
 //           [--restart CHECKPOINT [--from-stage NAME]]        ... resumed from a checkpoint
 //   pipelay --check SCENE.yaml                               validate a scene without solving
 //   pipelay --help                                           options and the scene format
