@@ -72,7 +72,7 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   stepEndStart_.clear();
   if (timeStep_ && anyActsAtStepEnd()) {
     stepEndStart_.assign(kDofPerNode * map_.graph.ownedCount(), 0.0);
-    assembleStepEnd(start_, stepEndStart_.data(), nullptr);
+    assembleStepEnd(evaluationContext(start_), stepEndStart_.data(), nullptr);
   }
 }
 
@@ -82,11 +82,16 @@ bool StaticProblem::anyActsAtStepEnd() const {
   });
 }
 
-void StaticProblem::assembleStepEnd(const Configuration& trial, double* residual, double* jacobian) {
+EvaluationContext StaticProblem::evaluationContext(const Configuration& trial) const {
+  const double velocityFactor =
+      timeStep_ ? timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt) : 0.0;
+  return {model_, trial, environment_, localElements_, moduleLoadFactor_, velocityFactor,
+          stepTime(), stiffnessDamping_};
+}
+
+void StaticProblem::assembleStepEnd(const EvaluationContext& context, double* residual,
+                                    double* jacobian) {
   stepEndAssembler_.start(residual, jacobian, &rotationTangent_);
-  const EvaluationContext context{model_, trial, environment_, localElements_, moduleLoadFactor_,
-                                  timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt),
-                                  stepTime(), stiffnessDamping_};
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!active(*modules_[m]) || !modules_[m]->actsAtStepEnd()) continue;
     ScopedTimer timer(*moduleTime_[m]);
@@ -140,15 +145,12 @@ void StaticProblem::addSecondShare(const EvaluationContext& context, double* ste
     ScopedTimer timer(*moduleTime_[m]);
     modules_[m]->addContributions(context, secondAssembler_);
   }
-  if (stepEndResidual) assembleStepEnd(context.configuration, stepEndResidual, stepEndJacobian);
+  if (stepEndResidual) assembleStepEnd(context, stepEndResidual, stepEndJacobian);
 }
 
 void StaticProblem::assemble(const Configuration& trial, double* residual, double* jacobian,
                              double* stepEndResidual, double* stepEndJacobian) {
-  const double velocityFactor =
-      timeStep_ ? timeStep_->gamma() / (timeStep_->beta() * timeStep_->dt) : 0.0;
-  const EvaluationContext context{model_, trial, environment_, localElements_,
-                                  moduleLoadFactor_, velocityFactor, stepTime(), stiffnessDamping_};
+  const EvaluationContext context = evaluationContext(trial);
   secondResidual_.resize(kDofPerNode * map_.graph.ownedCount());
   if (jacobian) secondJacobian_.resize(36 * static_cast<size_t>(map_.graph.blockCount()));
   // The second share zeroes its outputs itself: zeroed here, their cache lines would move to the
@@ -193,7 +195,8 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
   if (stepEndResidual) assembler_.add(stepEndAssembler_);  // S, whose T is applied already
   // Mass-proportional damping is linear in the increments (velocities from Newmark): no T.
   if (massDamping_ > 0)
-    addMassTimes(trial.velocity, massDamping_, massDamping_ * velocityFactor, residual, jacobian);
+    addMassTimes(trial.velocity, massDamping_, massDamping_ * context.velocityFactor, residual,
+                 jacobian);
 }
 
 void StaticProblem::addNodalLoads(const Configuration& trial) {

@@ -150,9 +150,12 @@ class StaticProblem : public NonlinearProblem {
   void addSecondShare(const EvaluationContext& context, double* stepEndResidual,
                       double* stepEndJacobian);
   void addNodalLoads(const Configuration& trial);
+  // What the modules are evaluated at in a step: `trial`, the step's time and load factor, and in
+  // a time step Newmark's velocity factor.
+  EvaluationContext evaluationContext(const Configuration& trial) const;
   // The part S of F (and its tangent, when jacobian is not null) of the modules that act at a time
   // step's end (PhysicsModule::actsAtStepEnd), into outputs of the owned rows' size.
-  void assembleStepEnd(const Configuration& trial, double* residual, double* jacobian);
+  void assembleStepEnd(const EvaluationContext& context, double* residual, double* jacobian);
   bool anyActsAtStepEnd() const;
   // Adds the HHT terms to an assembled F and K: (1 + alpha) F - alpha F_n + M a, and the tangent
   // (1 + alpha) K + M / (beta dt^2).
