@@ -48,8 +48,8 @@ void expectJacobianMatchesDifferences(StaticProblem& problem, const BlockGraph& 
     EXPECT_LT((fd.col(j) - J.col(j)).norm(), 1e-6 * J.col(j).norm() + 1e-3) << "column " << j;
 }
 
-TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
-  Model model;
+// The paper's pipe (Table 4), steel of 7850 kg/m^3.
+PipeSection paperPipe() {
   PipeSection section;
   section.outerDiameter = 0.32385;
   section.wallThickness = 0.0175;
@@ -57,7 +57,37 @@ TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
   section.poissonRatio = 0.3;
   section.density = 7850;
   section.deriveStiffness();
-  model.sections.push_back(section);
+  return section;
+}
+
+// 12 m of that pipe in unequal elements, pressed 2 cm into a seabed 50 m down (penalty 1e6 N/m,
+// friction 0.3 axial, 0.5 lateral, fully mobilised after 20 mm), with the beam and gravity. Built in
+// place: the seabed module keeps references to the model and the environment.
+struct PipeOnSeabed {
+  Model model;
+  Environment environment;
+  std::vector<std::unique_ptr<PhysicsModule>> modules;
+  PipeOnSeabed() {
+    model.sections.push_back(paperPipe());
+    model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86),
+                          Eigen::Vector3d(12, 0, -49.86), {3.0, 4.0, 2.0, 3.0});
+    environment.waterDepth = 50;
+    ModuleParameters seabed;
+    seabed.set("penalty", 1.0e6);
+    seabed.set("axial_friction", 0.3);
+    seabed.set("lateral_friction", 0.5);
+    seabed.set("mobilisation_distance", 0.02);
+    modules.push_back(std::make_unique<CorotationalBeam>());
+    modules.push_back(std::make_unique<Gravity>());
+    modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  }
+  PipeOnSeabed(const PipeOnSeabed&) = delete;
+  PipeOnSeabed& operator=(const PipeOnSeabed&) = delete;
+};
+
+TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
+  Model model;
+  model.sections.push_back(paperPipe());
   // 13 m long, in unequal elements.
   model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(12, 3, -4),
                         {3.0, 4.0, 2.0, 4.0});
@@ -103,28 +133,10 @@ TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
 // friction at others: the HHT residual with the contact force at the step's end, M a_n+1 and the
 // velocity-dependent terms through Newmark's rates.
 TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
-  Model model;
-  PipeSection section;
-  section.outerDiameter = 0.32385;
-  section.wallThickness = 0.0175;
-  section.youngsModulus = 207e9;
-  section.poissonRatio = 0.3;
-  section.density = 7850;
-  section.deriveStiffness();
-  model.sections.push_back(section);
-  model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86), Eigen::Vector3d(12, 0, -49.86),
-                        {3.0, 4.0, 2.0, 3.0});
-  Environment environment;
-  environment.waterDepth = 50;
-  ModuleParameters seabed;
-  seabed.set("penalty", 1.0e6);
-  seabed.set("axial_friction", 0.3);
-  seabed.set("lateral_friction", 0.5);
-  seabed.set("mobilisation_distance", 0.02);
-  std::vector<std::unique_ptr<PhysicsModule>> modules;
-  modules.push_back(std::make_unique<CorotationalBeam>());
-  modules.push_back(std::make_unique<Gravity>());
-  modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  const PipeOnSeabed scene;
+  const Model& model = scene.model;
+  const Environment& environment = scene.environment;
+  const auto& modules = scene.modules;
   ASSERT_TRUE(modules.back()->actsAtStepEnd());
 
   const DofMap map = DofMap::build(model, 0, 1);
@@ -159,27 +171,10 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
 // element that leaves its range (the beam throws std::domain_error while the worker evaluates the
 // seabed) makes the iterate unusable on both, after which the next evaluation works.
 TEST(StaticProblem, TwoThreadsEvaluateLikeOneAndReportAnUnusableIterate) {
-  Model model;
-  PipeSection section;
-  section.outerDiameter = 0.32385;
-  section.wallThickness = 0.0175;
-  section.youngsModulus = 207e9;
-  section.poissonRatio = 0.3;
-  section.density = 7850;
-  section.deriveStiffness();
-  model.sections.push_back(section);
-  model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86), Eigen::Vector3d(12, 0, -49.86),
-                        {3.0, 4.0, 2.0, 3.0});
-  Environment environment;
-  environment.waterDepth = 50;
-  ModuleParameters seabed;
-  seabed.set("penalty", 1.0e6);
-  seabed.set("axial_friction", 0.3);
-  seabed.set("lateral_friction", 0.5);
-  std::vector<std::unique_ptr<PhysicsModule>> modules;
-  modules.push_back(std::make_unique<CorotationalBeam>());
-  modules.push_back(std::make_unique<Gravity>());
-  modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  const PipeOnSeabed scene;
+  const Model& model = scene.model;
+  const Environment& environment = scene.environment;
+  const auto& modules = scene.modules;
   const DofMap map = DofMap::build(model, 0, 1);
   Timers timers;
   StaticProblem one(model, environment, modules, map, timers, 1);
