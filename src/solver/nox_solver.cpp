@@ -48,6 +48,7 @@
 #include <Thyra_Amesos2LinearOpWithSolveFactory_decl.hpp>
 #include <Thyra_BelosLinearOpWithSolveFactory.hpp>
 #include <Thyra_StateFuncModelEvaluatorBase.hpp>
+#include <Teuchos_TimeMonitor.hpp>
 #include <Thyra_TpetraThyraWrappers.hpp>
 #include <Tpetra_Core.hpp>
 #include <Tpetra_CrsMatrix.hpp>
@@ -558,6 +559,18 @@ std::string validNamesList() {
   return s;
 }
 
+// NOX times its linear solves with Teuchos timers, two per Newton iteration. Without MPI (a
+// process not started by mpirun, see parallel.cpp) Teuchos::Time reads clock(), the process's CPU
+// time: a system call that sums over all threads, 1.3 us on this VM, four per iteration (7 % of a
+// J-lay time step). Each monitor also looks its name up in Teuchos' stacked timer. pipelay times
+// the same work itself ("solver linear"), so the Teuchos timers are disabled: created here by
+// name before NOX does (getNewCounter returns the existing one to NOX) and never started.
+void disableNoxTimers() {
+  Teuchos::TimeMonitor::setStackedTimer(Teuchos::null);
+  for (const char* name : {"NOX Total Preconditioner Construction", "NOX Total Linear Solve"})
+    Teuchos::TimeMonitor::getNewCounter(name)->disable();
+}
+
 bool allFinite(const std::vector<double>& v) {
   for (double d : v)
     if (!std::isfinite(d)) return false;
@@ -589,6 +602,7 @@ struct NewtonSolver::Impl {
   RCP<NOX::Solver::Generic> fullStep, backtrack;
 
   Impl(NonlinearProblem& p, const NewtonSettings& s) : problem(p), settings(s) {
+    disableNoxTimers();
     const int ranks = Tpetra::getDefaultComm()->getSize();
     const std::string& name = settings.linearSolver;
     const auto& names = linearSolverNames();
