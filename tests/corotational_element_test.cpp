@@ -207,6 +207,12 @@ TEST(CorotationalElement, FastMatchesReferenceWithoutTangent) {
     const auto withTangent = evaluateCorotationalElement(s, L0, kPipe, true);
     EXPECT_EQ(fast.force, withTangent.force) << "trial " << trial;
     EXPECT_EQ(fast.localForce, withTangent.localForce) << "trial " << trial;
+    // The section alone is the same, bit for bit.
+    const CorotationalSection section = evaluateCorotationalSection(s, L0, kPipe);
+    EXPECT_EQ(section.localDeformation, fast.localDeformation) << "trial " << trial;
+    EXPECT_EQ(section.localForce, fast.localForce) << "trial " << trial;
+    EXPECT_EQ(section.frame, fast.frame) << "trial " << trial;
+    EXPECT_EQ(section.length, fast.length) << "trial " << trial;
   }
 }
 

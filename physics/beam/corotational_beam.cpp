@@ -11,14 +11,27 @@ namespace {
 
 constexpr double kEpsilon = 2.220446049250313e-16;  // double precision unit round-off
 
+ElementNodes nodesOf(const EvaluationContext& c, const BeamElement& element) {
+  const int a = element.node[0], b = element.node[1];
+  return {c.configuration.position[a], c.configuration.position[b], c.configuration.rotation[a],
+          c.configuration.rotation[b]};
+}
+
+BeamStiffness stiffnessOf(const EvaluationContext& c, const BeamElement& element) {
+  const PipeSection& section = c.model.sections[element.section];
+  return {section.EA, section.EI, section.GJ};
+}
+
 CorotationalResponse evaluate(const EvaluationContext& c, int e, bool wantTangent) {
   const BeamElement& element = c.model.elements[e];
-  const PipeSection& section = c.model.sections[element.section];
-  const int a = element.node[0], b = element.node[1];
-  const ElementNodes nodes{c.configuration.position[a], c.configuration.position[b],
-                           c.configuration.rotation[a], c.configuration.rotation[b]};
-  return evaluateCorotationalElement(nodes, element.restLength,
-                                     {section.EA, section.EI, section.GJ}, wantTangent);
+  return evaluateCorotationalElement(nodesOf(c, element), element.restLength,
+                                     stiffnessOf(c, element), wantTangent);
+}
+
+CorotationalSection sectionOf(const EvaluationContext& c, int e) {
+  const BeamElement& element = c.model.elements[e];
+  return evaluateCorotationalSection(nodesOf(c, element), element.restLength,
+                                     stiffnessOf(c, element));
 }
 
 // I - P: removes from an element's nodal velocities [v1 w1 v2 w2] their rigid-body part.
@@ -82,7 +95,7 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
   for (int e : c.elements) {
     // A cable's bending stiffness only steadies the solve: how its ends turn does not matter.
     if (c.model.sections[c.model.elements[e].section].cable) continue;
-    const CorotationalResponse r = evaluate(c, e, false);
+    const CorotationalSection r = sectionOf(c, e);
     // The sines of (3) alias: a triad turned 150 degrees from the element frame reads as 30. Past
     // 90 degrees between a nodal triad and the frame the element is not a pipe any more.
     const BeamElement& element = c.model.elements[e];
@@ -109,7 +122,7 @@ void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResu
   const int n = c.model.elementCount();
   std::vector<double> tension(n), torsion(n), moment1(n), moment2(n), curvature(n), strain(n);
   for (int e : c.elements) {  // released elements report zeros
-    const CorotationalResponse r = evaluate(c, e, false);
+    const CorotationalSection r = sectionOf(c, e);
     const PipeSection& section = c.model.sections[c.model.elements[e].section];
     const Vector7d& f = r.localForce;
     tension[e] = f[3];

@@ -479,19 +479,15 @@ void scatterTangent(const Hessian& H, Eigen::Matrix<double, 12, 12, Eigen::RowMa
   t.block<3, 3>(9, 9) = H.bb;
 }
 
-}  // namespace
+constexpr int kLocalIndex[6] = {0, 1, 2, 4, 5, 6};  // of the rotational DOF in d_l
 
-CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, double restLength,
-                                                 const BeamStiffness& k, bool wantTangent) {
-  const Geometry g = elementGeometry(nodes);
-
-  // Local DOF (3); u_l = L - L0 written so that small elongations keep their digits. first/second
-  // hold d d_l / d s and d2 d_l / d s2 (s the twice-sine) of the rotational DOF, node 1 then 2.
+// Local DOF (3) of geometry g and their forces; u_l = L - L0 written so that small elongations
+// keep their digits. first/second receive d d_l / d s and d2 d_l / d s2 (s the twice-sine) of the
+// rotational DOF, node 1 then 2.
+void setSection(const Geometry& g, double restLength, const BeamStiffness& k,
+                CorotationalSection& out, double first[6], double second[6]) {
   const Vector3d s1 = twiceSines(g.E, g.T), s2 = twiceSines(g.E, g.U);
   const double twiceSine[6] = {s1[0], s1[1], s1[2], s2[0], s2[1], s2[2]};
-  constexpr int kLocalIndex[6] = {0, 1, 2, 4, 5, 6};  // of the rotational DOF in d_l
-  CorotationalResponse out;
-  double first[6], second[6];
   for (int j = 0; j < 6; ++j) {
     const LocalRotation d = localRotation(twiceSine[j]);
     out.localDeformation[kLocalIndex[j]] = d.value;
@@ -503,6 +499,24 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
   out.localForce = localStiffnessTimes(k, restLength, out.localDeformation);
   out.frame = g.E;
   out.length = g.length;
+}
+
+}  // namespace
+
+CorotationalSection evaluateCorotationalSection(const ElementNodes& nodes, double restLength,
+                                                const BeamStiffness& k) {
+  CorotationalSection out;
+  double first[6], second[6];
+  setSection(elementGeometry(nodes), restLength, k, out, first, second);
+  return out;
+}
+
+CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, double restLength,
+                                                 const BeamStiffness& k, bool wantTangent) {
+  const Geometry g = elementGeometry(nodes);
+  CorotationalResponse out;
+  double first[6], second[6];
+  setSection(g, restLength, k, out, first, second);
 
   // F = gradient of Phi + N L, lambda = d' f, N = f_axial; mapped to the twelve nodal DOF
   // [u1 w1 u2 w2] (the chord change is u2 - u1).

@@ -19,15 +19,19 @@ struct ElementNodes {
   Eigen::Quaterniond q1, q2;  // current nodal triads
 };
 
-struct CorotationalResponse {
-  Eigen::Matrix<double, 12, 1> force;     // internal force F = B^T K_l d_l, [F1 M1 F2 M2]
-  // dF w.r.t. [du1 w1 du2 w2] (w: spins), if requested; row-major like Matrix12d (module.h), as
-  // which the beam module hands it to the assembly.
-  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> tangent;
+// The element's local state: what its section forces and the checks of a converged state read.
+struct CorotationalSection {
   Vector7d localDeformation;              // d_l
   Vector7d localForce;                    // K_l d_l: [Mx1 My1 Mz1 N Mx2 My2 Mz2]
   Eigen::Matrix3d frame;                  // element triad E = [e1 e2 e3]
   double length = 0;                      // current chord length L
+};
+
+struct CorotationalResponse : CorotationalSection {
+  Eigen::Matrix<double, 12, 1> force;     // internal force F = B^T K_l d_l, [F1 M1 F2 M2]
+  // dF w.r.t. [du1 w1 du2 w2] (w: spins), if requested; row-major like Matrix12d (module.h), as
+  // which the beam module hands it to the assembly.
+  Eigen::Matrix<double, 12, 12, Eigen::RowMajor> tangent;
 };
 
 // The local rotations (3) come out of the arcsine of half the triad mismatch, so they are defined
@@ -36,5 +40,10 @@ struct CorotationalResponse {
 // deformation, or a diverging iterate), which the solver reports as a failed step.
 CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, double restLength,
                                                  const BeamStiffness& stiffness, bool wantTangent);
+
+// The local state alone, without the nodal forces (which cost as much again): for results and
+// checks. The same values, bit for bit, as evaluateCorotationalElement's; the same domain.
+CorotationalSection evaluateCorotationalSection(const ElementNodes& nodes, double restLength,
+                                                const BeamStiffness& stiffness);
 
 }  // namespace pipelay
