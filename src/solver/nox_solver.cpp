@@ -103,6 +103,10 @@ double* ownedValues(NOX::Thyra::Vector& v) {
   auto& thyra = dynamic_cast<ThyraTpetraVector&>(v.getThyraVector());
   return thyra.getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite).data();
 }
+const TVector& tpetraOf(const NOX::Thyra::Vector& v) {
+  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
+  return *dynamic_cast<const ThyraTpetraVector&>(v.getThyraVector()).getConstTpetraVector();
+}
 
 // sum_i (sum_k c_k v_k[i])^2 over n values, k in index order. The term count is a template argument
 // so that the inner loop unrolls (a runtime count cost ~30 instructions per value).
@@ -225,13 +229,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     const RCP<Thyra::VectorBase<double>> fOut = outArgs.get_f();
     const RCP<Thyra::LinearOpBase<double>> wOut = outArgs.get_W_op();
     if (fOut.is_null() && wOut.is_null()) return;
-
-    auto xOwned = Converter::getConstTpetraVector(inArgs.get_x());
-    if (!importer_.is_null()) xOverlap_->doImport(*xOwned, *importer_, Tpetra::INSERT);
-    const TVector& xRead = importer_.is_null() ? *xOwned : *xOverlap_;
-    auto xView = xRead.getLocalViewHost(Tpetra::Access::ReadOnly);
-    const double* x = xView.data();
-    const size_t nx = xView.extent(0);
+    const TVector& x = *Converter::getConstTpetraVector(inArgs.get_x());
 
     Matrix* W = nullptr;
     if (!wOut.is_null()) {
@@ -239,29 +237,27 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
       W = dynamic_cast<Matrix*>(op.get());
       if (W == nullptr) throw std::logic_error("pipelay::ProblemModel: W is not a Tpetra::CrsMatrix");
     }
-
-    if (fOut.is_null()) {  // Jacobian only
-      if (fused_ && jacobianAtCachedX_ && W == W_.get() && cachedX_.size() == nx &&
-          std::memcmp(cachedX_.data(), x, nx * sizeof(double)) == 0) {
-        return;  // values were written by the residual evaluation at this very iterate
-      }
-      const bool ok = timedEvaluate(x, residualScratch_.data(), localValues(*W));
-      jacobianAtCachedX_ = false;
-      if (!ok) throw EvaluateFailed();
-      return;
-    }
-
+    if (fOut.is_null()) return evaluateJacobian(x, W);
     auto f = Converter::getTpetraVector(fOut);
-    auto fView = f->getLocalViewHost(Tpetra::Access::OverwriteAll);
+    double* fValues = f->getLocalViewHost(Tpetra::Access::OverwriteAll).data();
     if (W != nullptr) {  // both
-      const bool ok = timedEvaluate(x, fView.data(), localValues(*W));
+      const bool ok = timedEvaluate(overlapIterate(x).data, fValues, localValues(*W));
       jacobianAtCachedX_ = false;
       if (!ok) throw EvaluateFailed();
       return;
     }
+    evaluateResidual(x, fValues);
+  }
+
+ public:
+  // The two evaluations NOX's group asks for, from the owned values of the iterate (TimedGroup
+  // calls them directly, without a Thyra model evaluation's argument objects and casts).
+  // f = residual; in fused mode also the Jacobian into W, for the request that follows.
+  void evaluateResidual(const TVector& xOwned, double* f) const {
+    const auto [x, nx] = overlapIterate(xOwned);
     if (fused_ && !residualOnlyNext_) {  // residual, and the Jacobian here for the coming request
       jacobianAtCachedX_ = false;
-      const bool ok = timedEvaluate(x, fView.data(), localValues(*W_));
+      const bool ok = timedEvaluate(x, f, localValues(*W_));
       if (!ok) throw EvaluateFailed();
       cachedX_.assign(x, x + nx);
       jacobianAtCachedX_ = true;
@@ -269,10 +265,30 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     }
     jacobianAtCachedX_ = false;
     residualOnlyNext_ = false;
-    if (!timedEvaluate(x, fView.data(), nullptr)) throw EvaluateFailed();
+    if (!timedEvaluate(x, f, nullptr)) throw EvaluateFailed();
+  }
+  // The Jacobian into W (the model's own when null).
+  void evaluateJacobian(const TVector& xOwned, Matrix* W = nullptr) const {
+    if (W == nullptr) W = W_.get();
+    const auto [x, nx] = overlapIterate(xOwned);
+    if (fused_ && jacobianAtCachedX_ && W == W_.get() && cachedX_.size() == nx &&
+        std::memcmp(cachedX_.data(), x, nx * sizeof(double)) == 0) {
+      return;  // values were written by the residual evaluation at this very iterate
+    }
+    const bool ok = timedEvaluate(x, residualScratch_.data(), localValues(*W));
+    jacobianAtCachedX_ = false;
+    if (!ok) throw EvaluateFailed();
   }
 
  private:
+  // The iterate with this rank's overlap (its own values, in place, on one rank).
+  OwnedValues overlapIterate(const TVector& xOwned) const {
+    if (!importer_.is_null()) xOverlap_->doImport(xOwned, *importer_, Tpetra::INSERT);
+    const TVector& x = importer_.is_null() ? xOwned : *xOverlap_;
+    // On a host node the view aliases the vector's own storage: its pointer outlives the view.
+    const auto view = x.getLocalViewHost(Tpetra::Access::ReadOnly);
+    return {view.data(), view.extent(0)};
+  }
   double* localValues(const Matrix& W) const {
     auto values = W.getLocalMatrixHost().values;
     if (values.extent(0) != nValues_) throw std::logic_error("pipelay::ProblemModel: W changed");
@@ -373,9 +389,22 @@ class TimedGroup : public NOX::Thyra::Group {
     }
     return normF_;
   }
+  // F and W straight from the model, as NOX::Thyra::Group::computeF/computeJacobian would have
+  // them through a Thyra model evaluation: that one's argument objects, checks and casts cost as
+  // much as 2 % of a J-lay time step.
   NOX::Abstract::Group::ReturnType computeF() override {
-    if (!isF()) normFKnown_ = false;
-    return NOX::Thyra::Group::computeF();
+    if (isF()) return NOX::Abstract::Group::Ok;
+    normFKnown_ = false;
+    problemModel_->evaluateResidual(tpetraOf(*x_vec_), ownedValues(*f_vec_));
+    is_valid_f_ = true;
+    return NOX::Abstract::Group::Ok;
+  }
+  NOX::Abstract::Group::ReturnType computeJacobian() override {
+    if (isJacobian()) return NOX::Abstract::Group::Ok;
+    shared_jacobian_->getObject(this);  // this group's Jacobian from now on
+    problemModel_->evaluateJacobian(tpetraOf(*x_vec_));
+    is_valid_jacobian_ = true;
+    return NOX::Abstract::Group::Ok;
   }
   NOX::Abstract::Group& operator=(const NOX::Abstract::Group& source) override {
     normFKnown_ = false;
