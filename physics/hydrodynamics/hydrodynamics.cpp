@@ -103,9 +103,12 @@ WaterKinematics Hydrodynamics::stepWater(const EvaluationContext& c, int node,
 void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   const bool tangent = sink.wantsTangent();
   // The water's motion once per node (two elements share each node; a sea of many components makes
-  // this the module's main cost).
-  std::vector<WaterKinematics> water(c.model.nodeCount());
-  std::vector<char> known(c.model.nodeCount(), 0);
+  // this the module's main cost). Per thread, kept from call to call: allocated and zeroed per call
+  // it cost 1.9 MB of memory traffic per evaluation at 10^4 elements.
+  thread_local std::vector<WaterKinematics> water;
+  thread_local std::vector<char> known;
+  water.resize(c.model.nodeCount());
+  known.assign(c.model.nodeCount(), 0);
   const bool stepSea = useStepSea(c);
   auto waterOf = [&](int node) -> const WaterKinematics& {
     if (!known[node]) {
