@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <typeinfo>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -45,6 +47,17 @@ std::vector<int> columnToRow(const CrsMatrix& matrix) {
   return rowOf;
 }
 
+// dynamic_cast<T*>(object), cheaply when the object is exactly a T: a cast down Thyra's deep
+// hierarchy of virtual bases costs ~450 instructions (as much as a third of a 20-element block
+// solve), typeid and the most-derived address (offset-to-top in the vtable) a few.
+template <class T, class Base>
+T* castTo(Base* object) {
+  using Void = std::conditional_t<std::is_const<Base>::value, const void, void>;
+  if (object != nullptr && typeid(*object) == typeid(T))
+    return static_cast<T*>(dynamic_cast<Void*>(object));
+  return dynamic_cast<T*>(object);
+}
+
 const CrsMatrix& crsMatrixOf(const Thyra::LinearOpBase<double>& op) {
   RCP<const Thyra::LinearOpBase<double>> opRcp = Teuchos::rcpFromRef(op);
   auto tpetraOp = Converter::getConstTpetraOperator(opRcp);
@@ -67,8 +80,9 @@ const CrsMatrix& crsMatrixOf(const Thyra::LinearOpBase<double>& op) {
 //
 // The blocks are read in place from the CSR values in the BlockGraph layout (nonlinear_problem.h):
 // the 6 point rows of node i are consecutive and each has the same 6 n_i entries, n_i whole 6x6
-// blocks with consecutive columns; block q of node i is then a row-major 6x6 matrix at
-// rowPtr[6i] + 6q with row stride 6 n_i. No copy of the matrix is made.
+// blocks with consecutive columns, in ascending order; block q of node i is then a row-major 6x6
+// matrix at rowPtr[6i] + 6q with row stride 6 n_i, and each point row meets 6 n_i consecutive
+// entries of x. No copy of the matrix is made.
 //
 // The arithmetic works on fixed-size Eigen matrices held in locals, so that the compiler knows
 // nothing aliases them and keeps them in registers: the first version, plain loops writing
@@ -92,11 +106,14 @@ class BlockTridiagonalLu {
         if (static_cast<long>(rowPtr(6 * i + a)) != start + a * length) return false;
       BlockRow& row = rows[i];
       row.stride = length;
+      int previous = -1;
       for (long q = 0; q < length / 6; ++q) {
         const int firstColumn = rowOf[colInd(start + 6 * q)];
         if (firstColumn % 6 != 0) return false;
         const int which = firstColumn / 6 - i + 1;  // 0: node i-1, 1: node i, 2: node i+1
-        if (which < 0 || which > 2 || row.offset[which] >= 0) return false;
+        if (which <= previous || which > 2) return false;
+        previous = which;
+        if (q == 0) row.firstColumn = firstColumn;
         for (int a = 0; a < 6; ++a)
           for (int b = 0; b < 6; ++b)
             if (rowOf[colInd(start + a * length + 6 * q + b)] != firstColumn + b) return false;
@@ -117,29 +134,35 @@ class BlockTridiagonalLu {
     for (int i = 0; i < nodes; ++i) {
       const BlockRow& row = rows_[i];
       NodeFactor& f = factors_[i];
-      const ConstBlock D = block(values, row, 1);
-      // R_i: the largest entry of each point row of A. A zero row (or NaN) makes A singular: let
-      // the band LU report it.
-      Vector6d scale = D.cwiseAbs().rowwise().maxCoeff();
-      // S_i = D_i - L_i C_{i-1}.
-      Matrix6d S = D;
-      if (row.offset[0] >= 0) {
-        const ConstBlock L = block(values, row, 0);
-        scale = scale.cwiseMax(L.cwiseAbs().rowwise().maxCoeff());
-        if (factors_[i - 1].hasC) S.noalias() -= L * factors_[i - 1].c;
-      }
-      if (row.offset[2] >= 0) scale = scale.cwiseMax(block(values, row, 2).cwiseAbs().rowwise().maxCoeff());
+      const bool hasL = row.offset[0] >= 0;
+      f.hasC = row.offset[2] >= 0;
+      // R_i: the largest entry of each point row of A (its L_i, D_i, U_i, side by side in the CSR
+      // values). A zero row (or NaN) makes A singular: let the band LU report it.
+      Vector6d scale;
+      forRowLength(row.stride, [&](auto n) {
+        scale = rowMaxima<decltype(n)::value>(rowValues(values, row), row.stride);
+      });
       if (!((scale.array() > 0).all() && (scale.array() < kInfinity).all())) return false;
       f.inverseScale = scale.cwiseInverse();
-      // St_i = R_i^-1 S_i, factored.
-      S = f.inverseScale.asDiagonal() * S;
-      if (!factorInPlace(S, f)) return false;
-      f.lu = S;
-      // C_i = S_i^-1 U_i = St_i^-1 (R_i^-1 U_i), six right-hand sides at once.
-      f.hasC = row.offset[2] >= 0;
+      // [S_i | U_i] with S_i = D_i - L_i C_{i-1} (no U_i: zeros, carried along for nothing). D_i
+      // and U_i are neighbours in the CSR rows.
+      Augmented a;
       if (f.hasC) {
-        Matrix6d C = f.inverseScale.asDiagonal() * block(values, row, 2);
-        solveInPlace(f, C);
+        a = AugmentedBlock(values + row.offset[1], Eigen::OuterStride<>(row.stride));
+      } else {
+        a.leftCols<6>() = block(values, row, 1);
+        a.rightCols<6>().setZero();
+      }
+      if (hasL && factors_[i - 1].hasC)
+        a.leftCols<6>().noalias() -= block(values, row, 0) * factors_[i - 1].c;
+      // R_i^-1 [S_i | U_i] = [St_i | R_i^-1 U_i]. Eliminating it factors St_i = P^T L U and
+      // leaves L^-1 P R_i^-1 U_i on the right; the back substitution with U then makes that
+      // C_i = S_i^-1 U_i = St_i^-1 (R_i^-1 U_i), six right-hand sides at once.
+      a = f.inverseScale.asDiagonal() * a;
+      if (!eliminate(a, f)) return false;
+      if (f.hasC) {
+        Eigen::Block<Augmented, 6, 6> C = a.rightCols<6>();
+        backSubstitute(f, C);
         f.c = C;
       }
     }
@@ -194,31 +217,31 @@ class BlockTridiagonalLu {
     for (int i = 0; i < nodes; ++i) {
       Vector6d ri = Eigen::Map<const Vector6d>(b + 6 * i);
       Vector6d bound = ri.cwiseAbs();
-      // Block row i of A (transposed: block column i) times the blocks of x it meets.
-      for (int which = 0; which < 3; ++which) {
-        const int j = i + which - 1;
-        if (j < 0 || j >= nodes) continue;
-        const BlockRow& row = rows_[transposed ? j : i];
-        const int q = transposed ? 2 - which : which;  // block (i,j), transposed (j,i)
-        if (row.offset[q] < 0) continue;
-        const Eigen::Map<const Vector6d> xj(x + 6 * j);
-        if (transposed) {
+      if (transposed) {
+        // Block column i of A times the blocks of x it meets: (A^T x)_i = sum_j A(j,i)^T x_j.
+        for (int j = std::max(i - 1, 0); j <= std::min(i + 1, nodes - 1); ++j) {
+          const BlockRow& row = rows_[j];
+          const int q = i - j + 1;
+          if (row.offset[q] < 0) continue;
           const auto A = block(values, row, q).transpose();
-          ri.noalias() -= A * xj;
-          bound.noalias() += A.cwiseAbs() * xj.cwiseAbs();
-        } else {
-          const ConstBlock A = block(values, row, q);
+          const Eigen::Map<const Vector6d> xj(x + 6 * j);
           ri.noalias() -= A * xj;
           bound.noalias() += A.cwiseAbs() * xj.cwiseAbs();
         }
+      } else {
+        // Each point row of block row i against the consecutive entries of x it meets, in one
+        // pass: 6-column blocks cut the rows into vectors of 6, which AVX handles as 4 + 2.
+        const BlockRow& row = rows_[i];
+        forRowLength(row.stride, [&](auto n) {
+          rowProducts<decltype(n)::value>(rowValues(values, row), row.stride, x + row.firstColumn,
+                                          ri, bound);
+        });
       }
       Eigen::Map<Vector6d>(r + 6 * i) = ri;
-      for (int k = 0; k < 6; ++k) {
-        const double e = std::abs(ri[k]);
-        if (e == 0) continue;  // also where the bound is 0: then every term is
-        if (!(e < kInfinity && bound[k] < kInfinity)) return kInfinity;  // NaN lands here too
-        worst = std::max(worst, e / bound[k]);
-      }
+      const auto e = ri.cwiseAbs().array();
+      // e == 0 also where the bound is 0 (then every term is): no error there. NaN fails e < inf.
+      if (!((e == 0) || (e < kInfinity && bound.array() < kInfinity)).all()) return kInfinity;
+      worst = std::max(worst, (e == 0).select(0.0, e / bound.array()).maxCoeff());
     }
     return worst;
   }
@@ -226,6 +249,9 @@ class BlockTridiagonalLu {
  private:
   using Matrix6d = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
   using Vector6d = Eigen::Matrix<double, 6, 1>;
+  // [S_i | U_i] side by side: a row of 12 is three AVX packets of 4 (a row of 6 needs 4 + 2).
+  using Augmented = Eigen::Matrix<double, 6, 12, Eigen::RowMajor>;
+  using AugmentedBlock = Eigen::Map<const Augmented, Eigen::Unaligned, Eigen::OuterStride<>>;
   using ConstBlock = Eigen::Map<const Matrix6d, Eigen::Unaligned, Eigen::OuterStride<>>;
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
   // A pivot at this multiple of round-off, relative to the largest entry of its row of A, is
@@ -235,6 +261,7 @@ class BlockTridiagonalLu {
   struct BlockRow {
     long offset[3] = {-1, -1, -1};  // first CSR value of L_i, D_i, U_i; -1 when absent
     long stride = 0;                // CSR values per point row: 6 * (blocks in the row)
+    int firstColumn = 0;            // point column of the row's first block
   };
   // Everything the solves need of node i, together in memory.
   struct NodeFactor {
@@ -250,46 +277,108 @@ class BlockTridiagonalLu {
     return ConstBlock(values + row.offset[which], Eigen::OuterStride<>(row.stride));
   }
   static Eigen::Map<Vector6d> segment(double* x, int i) { return Eigen::Map<Vector6d>(x + 6 * i); }
+  // The first CSR value of block row i (the blocks are in ascending column order).
+  static const double* rowValues(const double* values, const BlockRow& row) {
+    return values + (row.offset[0] >= 0 ? row.offset[0] : row.offset[1]);
+  }
+  // f(std::integral_constant<int, N>()) for the point-row length N = row.stride (6, 12 or 18), so
+  // that the row loops below have fixed sizes.
+  template <class F>
+  static void forRowLength(long stride, F&& f) {
+    if (stride == 18)
+      f(std::integral_constant<int, 18>());
+    else if (stride == 12)
+      f(std::integral_constant<int, 12>());
+    else
+      f(std::integral_constant<int, 6>());
+  }
 
-  // LU with partial pivoting of a in place (pivots and swaps into f); false at a tiny pivot.
-  // Each elimination updates whole rows (three fixed-size packet operations, no loop over a
-  // shrinking column range: that scalar loop was a third of factor()). The columns left of the
-  // pivot then collect round-off residue instead of zeros; they are never read, and the
-  // multipliers, kept apart meanwhile, overwrite them at the end. Columns from the pivot on get
-  // exactly the arithmetic of the textbook loop.
-  static bool factorInPlace(Matrix6d& a, NodeFactor& f) {
-    Matrix6d multipliers = Matrix6d::Zero();
+  // LU with partial pivoting of the left half of a (pivots, swaps and multipliers into f), every
+  // row operation applied to the right half as well; false at a tiny pivot. Each elimination
+  // updates whole rows (three fixed-size packet operations, no loop over a shrinking column range:
+  // that scalar loop was a third of factor()). The columns left of the pivot then collect round-off
+  // residue instead of zeros; they are never read. The multipliers go straight to the strictly
+  // lower part of f.lu (a swap exchanges those computed so far), U to its upper part at the end.
+  // Columns from the pivot on get exactly the arithmetic of the textbook loop, and the right half
+  // that of the forward substitution L^-1 P.
+  static bool eliminate(Augmented& a, NodeFactor& f) {
     for (int k = 0; k < 6; ++k) {
       int p = k;
+      double largest = std::abs(a(k, k));
       for (int r = k + 1; r < 6; ++r)
-        if (std::abs(a(r, k)) > std::abs(a(p, k))) p = r;
+        if (std::abs(a(r, k)) > largest) {
+          largest = std::abs(a(r, k));
+          p = r;
+        }
       f.swap[k] = p;
       if (p != k) {
         a.row(k).swap(a.row(p));
-        multipliers.row(k).swap(multipliers.row(p));
+        for (int j = 0; j < k; ++j) std::swap(f.lu(k, j), f.lu(p, j));
       }
       const double pivot = a(k, k);
       if (!(std::abs(pivot) > kTinyPivot && std::abs(pivot) < kInfinity)) return false;
-      f.inversePivot[k] = 1.0 / pivot;
+      const double inversePivot = 1.0 / pivot;
+      f.inversePivot[k] = inversePivot;
       for (int r = k + 1; r < 6; ++r) {
-        const double m = a(r, k) * f.inversePivot[k];
-        multipliers(r, k) = m;
+        const double m = a(r, k) * inversePivot;
+        f.lu(r, k) = m;
         a.row(r) -= m * a.row(k);
       }
     }
-    a.triangularView<Eigen::StrictlyLower>() = multipliers;
+    f.lu.triangularView<Eigen::Upper>() = a.leftCols<6>();
     return true;
   }
-  // X <- St^-1 X for 6 x N right-hand sides X (a Vector6d or a Matrix6d).
+  // X <- U^-1 X for 6 x N right-hand sides X (a Vector6d or a block of six columns).
   template <class Rhs>
-  static void solveInPlace(const NodeFactor& f, Rhs& x) {
-    for (int k = 0; k < 6; ++k)
-      if (f.swap[k] != k) x.row(k).swap(x.row(f.swap[k]));
-    for (int r = 1; r < 6; ++r)
-      for (int k = 0; k < r; ++k) x.row(r) -= f.lu(r, k) * x.row(k);
+  static void backSubstitute(const NodeFactor& f, Rhs& x) {
     for (int r = 5; r >= 0; --r) {
       for (int k = r + 1; k < 6; ++k) x.row(r) -= f.lu(r, k) * x.row(k);
       x.row(r) *= f.inversePivot[r];
+    }
+  }
+  // x <- St^-1 x = U^-1 L^-1 P x.
+  static void solveInPlace(const NodeFactor& f, Vector6d& x) {
+    for (int k = 0; k < 6; ++k)
+      if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
+    for (int r = 1; r < 6; ++r)
+      for (int k = 0; k < r; ++k) x[r] -= f.lu(r, k) * x[k];
+    backSubstitute(f, x);
+  }
+  // The largest magnitude in each of the 6 point rows at v (N values each, row stride `stride`).
+  template <int N>
+  static Vector6d rowMaxima(const double* v, long stride) {
+    constexpr int kWhole = N / 4 * 4, kRest = N - kWhole;
+    using Head = Eigen::Matrix<double, 1, kWhole>;
+    using Rest = Eigen::Matrix<double, 1, kRest == 0 ? 1 : kRest>;  // unused when kRest == 0
+    Vector6d maxima;
+    for (int a = 0; a < 6; ++a) {
+      maxima[a] = Eigen::Map<const Head>(v + a * stride).cwiseAbs().maxCoeff();
+      if constexpr (kRest != 0)
+        maxima[a] = std::max(maxima[a],
+                             Eigen::Map<const Rest>(v + a * stride + kWhole).cwiseAbs().maxCoeff());
+    }
+    return maxima;
+  }
+  // ri -= (the 6 point rows at v, N values each, row stride `stride`) x and bound += |rows| |x|,
+  // for the N consecutive values of x at xs. Cut into 4k + rest: whole AVX packets but for one.
+  template <int N>
+  static void rowProducts(const double* v, long stride, const double* xs, Vector6d& ri,
+                          Vector6d& bound) {
+    constexpr int kWhole = N / 4 * 4, kRest = N - kWhole;
+    using Head = Eigen::Matrix<double, 1, kWhole>;
+    using Rest = Eigen::Matrix<double, 1, kRest == 0 ? 1 : kRest>;  // unused when kRest == 0
+    const Eigen::Map<const Head> xHead(xs);
+    const Head xHeadAbs = xHead.cwiseAbs();
+    for (int a = 0; a < 6; ++a) {
+      const Eigen::Map<const Head> head(v + a * stride);
+      double product = head.dot(xHead), magnitude = head.cwiseAbs().dot(xHeadAbs);
+      if constexpr (kRest != 0) {
+        const Eigen::Map<const Rest> rest(v + a * stride + kWhole), xRest(xs + kWhole);
+        product += rest.dot(xRest);
+        magnitude += rest.cwiseAbs().dot(xRest.cwiseAbs());
+      }
+      ri[a] -= product;
+      bound[a] += magnitude;
     }
   }
   // x <- St^-T x:  St^T = U^T L^T P, so solve U^T, then L^T, then undo the swaps backwards.
@@ -328,10 +417,12 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   // Thyra contract): the block LU reads its off-diagonal blocks from the matrix when solving.
   void initialize(const RCP<const Thyra::LinearOpSourceBase<double>>& source) {
     RCP<const Thyra::LinearOpBase<double>> op = source->getOp();
-    const CrsMatrix& matrix = crsMatrixOf(*op);
-    if (matrix.getComm()->getSize() != 1)
-      throw std::runtime_error("banded solver: needs the whole matrix on one MPI rank");
-    if (&matrix != matrix_ || matrix.getCrsGraph().get() != graph_) setUpStructure(matrix);
+    const CrsMatrix& matrix = matrixOf(*op);
+    if (&matrix != matrix_ || matrix.getCrsGraph().get() != graph_) {
+      if (matrix.getComm()->getSize() != 1)
+        throw std::runtime_error("banded solver: needs the whole matrix on one MPI rank");
+      setUpStructure(matrix);
+    }
     source_ = source;
     fwdOp_ = op;
     // The values array stays put until the next initialize (the contract above): look it up once.
@@ -397,6 +488,27 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   // it costs a residual and a solve, and happens only when the check fails.
   static constexpr int kMaxRefinements = 2;
 
+  // crsMatrixOf(op), without its casts (~1.2k instructions) while op is a Thyra::TpetraLinearOp
+  // that wraps the Tpetra operator of the previous call: held in operator_, that operator cannot
+  // have been replaced by another object at the same address.
+  const CrsMatrix& matrixOf(const Thyra::LinearOpBase<double>& op) {
+    using ThyraTpetraOp = Thyra::TpetraLinearOp<double, CrsMatrix::local_ordinal_type,
+                                                CrsMatrix::global_ordinal_type, CrsMatrix::node_type>;
+    const auto* wrapper = castTo<const ThyraTpetraOp>(&op);
+    if (wrapper == nullptr) {
+      operator_ = Teuchos::null;
+      return crsMatrixOf(op);
+    }
+    RCP<const Tpetra::Operator<double, CrsMatrix::local_ordinal_type, CrsMatrix::global_ordinal_type,
+                               CrsMatrix::node_type>>
+        tpetraOp = wrapper->getConstTpetraOperator();
+    if (tpetraOp.get() != operator_.get()) {
+      operatorMatrix_ = &crsMatrixOf(op);
+      operator_ = tpetraOp;
+    }
+    return *operatorMatrix_;
+  }
+
   void setUpStructure(const CrsMatrix& matrix) {
     const auto local = matrix.getLocalMatrixHost();
     rowOf_ = columnToRow(matrix);
@@ -418,8 +530,8 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     using ThyraTpetraVector = Thyra::TpetraVector<double, CrsMatrix::local_ordinal_type,
                                                   CrsMatrix::global_ordinal_type,
                                                   CrsMatrix::node_type>;
-    const auto* bVector = dynamic_cast<const ThyraTpetraVector*>(&B);
-    auto* xVector = dynamic_cast<ThyraTpetraVector*>(X.get());
+    const auto* bVector = castTo<const ThyraTpetraVector>(&B);
+    auto* xVector = castTo<ThyraTpetraVector>(X.get());
     if (bVector != nullptr && xVector != nullptr) {
       const auto b = bVector->getConstTpetraVector()->getLocalViewHost(Tpetra::Access::ReadOnly);
       const auto x = xVector->getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite);
@@ -512,6 +624,11 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   RCP<const Thyra::LinearOpSourceBase<double>> source_;
   RCP<const Thyra::LinearOpBase<double>> fwdOp_;
   const CrsMatrix* matrix_ = nullptr;
+  // matrixOf's last answer and the Tpetra operator it was found for.
+  RCP<const Tpetra::Operator<double, CrsMatrix::local_ordinal_type, CrsMatrix::global_ordinal_type,
+                             CrsMatrix::node_type>>
+      operator_;
+  const CrsMatrix* operatorMatrix_ = nullptr;
   const void* graph_ = nullptr;
   const double* values_ = nullptr;  // the matrix's CSR values, as of initialize
   std::vector<int> rowOf_;
