@@ -67,10 +67,12 @@ struct PipeOnSeabed {
   Model model;
   Environment environment;
   std::vector<std::unique_ptr<PhysicsModule>> modules;
-  PipeOnSeabed() {
+  explicit PipeOnSeabed(const std::vector<double>& elementLengths = {3.0, 4.0, 2.0, 3.0}) {
+    double length = 0;
+    for (double l : elementLengths) length += l;
     model.sections.push_back(paperPipe());
     model.addStraightLine("pipe", 0, Eigen::Vector3d(0, 0, -49.86),
-                          Eigen::Vector3d(12, 0, -49.86), {3.0, 4.0, 2.0, 3.0});
+                          Eigen::Vector3d(length, 0, -49.86), elementLengths);
     environment.waterDepth = 50;
     ModuleParameters seabed;
     seabed.set("penalty", 1.0e6);
@@ -170,8 +172,13 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
 // gravity and the seabed (with its step-end part), each thread evaluating all of them on half of
 // the nodes; and an element that leaves its range (the beam throws std::domain_error, on either
 // thread) makes the iterate unusable on both, after which the next evaluation works.
-TEST(StaticProblem, TwoThreadsEvaluateLikeOneAndReportAnUnusableIterate) {
-  const PipeOnSeabed scene;
+// Bit for bit, also with more elements than an ElementSums chunk holds: 40 elements are summed in
+// chunks of 16, 16 and 8 on one thread, and of 16 and 4 on each of two.
+class TwoThreads : public ::testing::TestWithParam<int> {};
+
+TEST_P(TwoThreads, EvaluateLikeOneAndReportAnUnusableIterate) {
+  const PipeOnSeabed scene(GetParam() == 4 ? std::vector<double>{3.0, 4.0, 2.0, 3.0}
+                                            : std::vector<double>(GetParam(), 0.3));
   const Model& model = scene.model;
   const Environment& environment = scene.environment;
   const auto& modules = scene.modules;
@@ -220,6 +227,8 @@ TEST(StaticProblem, TwoThreadsEvaluateLikeOneAndReportAnUnusableIterate) {
     EXPECT_EQ(r1, r2);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(StaticProblem, TwoThreads, ::testing::Values(4, 40));
 
 }  // namespace
 }  // namespace pipelay
