@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "io/scene_reader.h"
 #include "model/build_model.h"
@@ -20,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Runs a scene into `out` (results and checkpoints), optionally from a checkpoint. `keep`: a folder
-// where every checkpoint is copied as soon as it exists (the runner keeps only the last two).
+// where every checkpoint is copied as soon as it exists (the runner keeps only the last two). A
+// checkpoint being written is a hidden temporary file until it is complete: not copied.
 void run(const std::string& text, const std::string& out, const Checkpoint* restart = nullptr,
          const std::string& fromStage = "", const std::string& keep = "") {
   const Scene scene = parseScene(text, "restart.yaml");
@@ -36,7 +38,8 @@ void run(const std::string& text, const std::string& out, const Checkpoint* rest
     options.onStep = [&](const Configuration&) {
       if (!fs::exists(out + "/checkpoints")) return;
       for (const auto& entry : fs::directory_iterator(out + "/checkpoints"))
-        if (!fs::exists(fs::path(keep) / entry.path().filename()))
+        if (entry.path().filename().string()[0] != '.' &&
+            !fs::exists(fs::path(keep) / entry.path().filename()))
           fs::copy_file(entry.path(), fs::path(keep) / entry.path().filename());
     };
   runner.run(options);
@@ -130,6 +133,29 @@ stages:
     boundary_conditions:
       - {node: pipe.start, fix: [x, y, z, rx]}
 )";
+
+// Checkpoints are written in the background: one that cannot be written still stops the run,
+// with what went wrong, at the next checkpoint (here after the first step of the swing).
+TEST(Restart, ACheckpointThatCannotBeWrittenStopsTheRun) {
+  TempDir dir("pipelay_restart_unwritable");
+  { std::ofstream(dir / "blocker") << "a file where the checkpoint folder should go\n"; }
+  const Scene scene = parseScene(kSwing, "swing.yaml");
+  const Model model = buildModel(scene);
+  Timers timers;
+  StageRunner runner(scene, model, timers);
+  RunOptions options;
+  options.quiet = true;
+  options.checkpointDirectory = (fs::path(dir / "blocker") / "checkpoints").string();
+  std::vector<double> stepTimes;
+  options.onStep = [&](const Configuration& c) { stepTimes.push_back(c.time); };
+  try {
+    runner.run(options);
+    ADD_FAILURE() << "the run went on without its checkpoints";
+  } catch (const StageFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("blocker"), std::string::npos) << e.what();
+  }
+  EXPECT_LE(stepTimes.size(), 2u);  // the hold, and at most the swing's first step
+}
 
 TEST(Restart, RightAfterATimeStepCutBackTheRunResumesExactly) {
   TempDir dir("pipelay_restart_cutback");

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "solver/parallel.h"
@@ -197,14 +198,22 @@ Checkpoint StageRunner::makeCheckpoint(int stage, const DynamicProgress* progres
 }
 
 void StageRunner::writeCheckpointFile(const std::string& directory, const std::string& name,
-                                      int stage, const DynamicProgress* progress) const {
+                                      int stage, const DynamicProgress* progress) {
   ScopedTimer timer(timers_, "checkpoint");
-  const Checkpoint cp = makeCheckpoint(stage, progress);
+  settleCheckpoints();
+  auto cp = std::make_shared<const Checkpoint>(makeCheckpoint(stage, progress));  // collective
+  if (mpiRank() != 0) return;
+  checkpointWriter_.submit([cp, directory, name] {
+    std::filesystem::create_directories(directory);
+    writeCheckpoint(directory + "/" + name, *cp);
+  });
+}
+
+void StageRunner::settleCheckpoints() {
   std::string problem;
   if (mpiRank() == 0) {
     try {
-      std::filesystem::create_directories(directory);
-      writeCheckpoint(directory + "/" + name, cp);
+      checkpointWriter_.wait();
     } catch (const std::exception& e) {
       problem = e.what();
     }

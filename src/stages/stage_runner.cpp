@@ -1,6 +1,7 @@
 #include "stages/stage_runner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -698,6 +699,13 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
       writeCheckpointFile(checkpointDirectory_, name, static_cast<int>(i), nullptr);
     }
   }
+  const auto settling = std::chrono::steady_clock::now();
+  settleCheckpoints();  // the last one (its time joins the checkpoints', not as a call of its own)
+  timers_.entry("checkpoint").seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - settling).count();
+  if (checkpointWriter_.jobsRun() > 0)
+    timers_.add("checkpoints, background thread", checkpointWriter_.jobSeconds(),
+                checkpointWriter_.jobsRun());
   environment_.waves = sea_;
   problem_.setInactiveModules({});
   std::vector<SummaryLine> lines = summary();

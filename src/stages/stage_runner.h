@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "assembly/dof_map.h"
+#include "io/background_writer.h"
 #include "io/result_writer.h"
 #include "io/scene.h"
 #include "model/configuration.h"
@@ -89,9 +90,14 @@ class StageRunner {
   // A recovery must see the sea the checkpointed run saw (the vessel's response is built from it;
   // another libm would show here); a stage of an edited scene may bring another sea.
   void checkSameSea(const Checkpoint& checkpoint) const;
-  // Writes a checkpoint (root writes, every rank takes part) to `directory`/`name`.
+  // Writes a checkpoint (root writes, every rank takes part) to `directory`/`name`: the state is
+  // copied here and written (HDF5, fsync, rename: some 5 ms) on a thread of its own while the run
+  // goes on. Each call first settles the previous checkpoint.
   void writeCheckpointFile(const std::string& directory, const std::string& name, int stage,
-                           const DynamicProgress* progress) const;
+                           const DynamicProgress* progress);
+  // Waits for the checkpoint being written (collective): a run whose checkpoint could not be
+  // written stops (StageFailure), at the next checkpoint or at the end of the run.
+  void settleCheckpoints();
   StageSetup beginStage(const StageSpec& stage, int index, const RunOptions& options);
   void runStatic(const StageSpec& stage, int index, const RunOptions& options);
   void runDynamic(const StageSpec& stage, int index, const RunOptions& options);
@@ -159,6 +165,9 @@ class StageRunner {
   std::map<std::string, Extremes> envelope_;
   std::string checkpointDirectory_;        // empty: no checkpoints
   std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first
+  // The root's checkpoint writes: one at a time, and the only HDF5 calls during a run (the
+  // library is not thread-safe; a restart reads its checkpoint before any is written).
+  BackgroundWriter checkpointWriter_;
   std::vector<std::string> historyLabels_;  // the current stage's history figures, in column order
 };
 
