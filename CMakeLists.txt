@@ -62,20 +62,40 @@ set_source_files_properties(physics/waves/wave_field.cpp physics/vessel/vessel_m
 # fixed-size Eigen products, which -O2 leaves as loops and calls.
 target_compile_options(pipelay_core PRIVATE -O3)
 
-# The solver layer: the only code that includes Trilinos headers.
+# Plugins (src/plugins/plugin_library.h): parts built as shared libraries of their own, loaded when
+# first needed, from the program's folder or else this build folder.
+add_library(pipelay_plugins STATIC src/plugins/plugin_library.cpp)
+target_include_directories(pipelay_plugins PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(pipelay_plugins PRIVATE PIPELAY_PLUGIN_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(pipelay_plugins PUBLIC ${CMAKE_DL_LIBS})
+target_compile_options(pipelay_plugins PRIVATE ${PIPELAY_WARNINGS})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The solver layer: the only code that includes Trilinos headers. The libraries of NOX, Thyra and
+# Tpetra only: the optional linear solvers (Amesos2, Belos, Ifpack2) are a plugin.
 file(GLOB PIPELAY_SOLVER_SOURCES CONFIGURE_DEPENDS src/solver/*.cpp)
 add_library(pipelay_solver STATIC ${PIPELAY_SOLVER_SOURCES})
 target_include_directories(pipelay_solver SYSTEM PUBLIC ${Trilinos_INCLUDE_DIRS}
                            ${Trilinos_TPL_INCLUDE_DIRS})
 target_include_directories(pipelay_solver PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pipelay_solver PUBLIC ${Trilinos_LIBRARIES} ${Trilinos_TPL_LIBRARIES} Eigen3::Eigen
-                      MPI::MPI_CXX)
+                      MPI::MPI_CXX pipelay_plugins)
 target_compile_options(pipelay_solver PRIVATE ${PIPELAY_WARNINGS})
+
+add_library(pipelay_optional_solvers MODULE src/solver/optional/optional_solvers.cpp
+            src/solver/optional/ifpack2_preconditioner.cpp)
+target_include_directories(pipelay_optional_solvers SYSTEM PRIVATE ${Trilinos_INCLUDE_DIRS}
+                           ${Trilinos_TPL_INCLUDE_DIRS})
+target_include_directories(pipelay_optional_solvers PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(pipelay_optional_solvers PRIVATE ${Trilinos_LIBRARIES} ${Trilinos_TPL_LIBRARIES}
+                      MPI::MPI_CXX)
+target_compile_options(pipelay_optional_solvers PRIVATE ${PIPELAY_WARNINGS})
 # The block-tridiagonal LU's 6x6 products, as the element loops above.
 set_source_files_properties(src/solver/banded_solver.cpp PROPERTIES COMPILE_OPTIONS -O3)
 
 add_executable(pipelay src/app/main.cpp)
 target_link_libraries(pipelay PRIVATE pipelay_core pipelay_solver)
+add_dependencies(pipelay pipelay_optional_solvers)
 target_compile_options(pipelay PRIVATE ${PIPELAY_WARNINGS})
 
 enable_testing()

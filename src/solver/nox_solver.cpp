@@ -1,5 +1,6 @@
 // NewtonSolver: NOX (Line Search Based, Newton direction) on a Thyra model evaluator over Tpetra,
-// linear solves picked by name (Thyra's Belos and Amesos2 adapters, and our own banded solver).
+// linear solves picked by name (Thyra's Belos and Amesos2 adapters, from a plugin, and our own
+// banded solver).
 // See nox_solver.h for the contract.
 //
 // Design notes
@@ -45,8 +46,6 @@
 #include <NOX_StatusTest_Generic.H>
 #include <NOX_StatusTest_MaxIters.H>
 #include <NOX_Thyra.H>
-#include <Thyra_Amesos2LinearOpWithSolveFactory_decl.hpp>
-#include <Thyra_BelosLinearOpWithSolveFactory.hpp>
 #include <Thyra_StateFuncModelEvaluatorBase.hpp>
 #include <Teuchos_TimeMonitor.hpp>
 #include <Thyra_TpetraThyraWrappers.hpp>
@@ -55,9 +54,10 @@
 #include <Tpetra_Import.hpp>
 #include <Tpetra_Vector.hpp>
 
+#include "plugins/plugin_library.h"
 #include "solver/banded_solver.h"
-#include "solver/ifpack2_preconditioner.h"
 #include "solver/jacobian_structure.h"
+#include "solver/optional/optional_solvers.h"
 
 namespace pipelay {
 
@@ -693,47 +693,14 @@ struct NewtonSolver::Impl {
   // The linear solver's Thyra factory, built directly: Stratimikos' DefaultLinearSolverBuilder
   // would pick the same ones by name, but linking it loads ML, AztecOO, Amesos and Epetra's
   // adapters too (15 more Trilinos libraries, 39 instead of 24: 22 ms of every run's start-up,
-  // 145 against 123 ms for `pipelay --help`) for solvers pipelay never uses.
+  // 145 against 123 ms for `pipelay --help`) for solvers pipelay never uses. KLU2 and GMRES come
+  // from a plugin, loaded only for them (plugins/plugin_library.h).
   RCP<const Thyra::LinearOpWithSolveFactoryBase<double>> buildLinearSolver(int ranks) {
     if (solverName == "banded") return solver_detail::makeBandedLowsFactory();
-    if (solverName == "klu2") {
-      auto klu2 = rcp(new Thyra::Amesos2LinearOpWithSolveFactory<double>(Thyra::Amesos2::KLU2));
-      // Its solves read settings from its list: one must be set, even with the defaults.
-      auto settings = rcp(new Teuchos::ParameterList("Amesos2"));
-      settings->set("Solver Type", "KLU2");
-      klu2->setParameterList(settings);
-      return klu2;
-    }
-    // gmres
-    auto belos = rcp(new Teuchos::ParameterList("Belos"));
-    belos->set("Solver Type", "Pseudo Block GMRES");
-    auto& gmres = belos->sublist("Solver Types").sublist("Pseudo Block GMRES");
-    gmres.set("Convergence Tolerance", 1e-10);
-    gmres.set("Maximum Iterations", 1000);
-    gmres.set("Num Blocks", 40);
-    gmres.set("Maximum Restarts", 50);
-    if (noxVerbose()) {
-      gmres.set("Verbosity", 0x7f);
-      gmres.set("Output Frequency", 1);
-    } else {
-      gmres.set("Verbosity", 0);
-    }
-    Teuchos::ParameterList ifpack;
-    std::string type;
-    if (ranks == 1) {
-      // A node-ordered chain has a banded tangent: RILUK(0) is then an exact LU.
-      type = "RILUK";
-      ifpack.set("fact: iluk level-of-fill", 0);
-    } else {
-      type = "SCHWARZ";
-      ifpack.set("schwarz: overlap level", 1);
-      ifpack.set("inner preconditioner name", "RILUK");
-      ifpack.sublist("inner preconditioner parameters").set("fact: iluk level-of-fill", 0);
-    }
-    auto factory = rcp(new Thyra::BelosLinearOpWithSolveFactory<double>);
-    factory->setParameterList(belos);
-    factory->setPreconditionerFactory(solver_detail::makeIfpack2Preconditioner(type, ifpack),
-                                      "Ifpack2");
+    const auto make = reinterpret_cast<solver_detail::MakeOptionalSolver>(
+        pluginSymbol(solver_detail::kOptionalSolversPlugin, solver_detail::kMakeOptionalSolver));
+    solver_detail::LowsFactory factory;
+    make(solverName.c_str(), ranks, noxVerbose(), &factory);
     return factory;
   }
 

@@ -1,4 +1,4 @@
-#include "solver/ifpack2_preconditioner.h"
+#include "solver/optional/ifpack2_preconditioner.h"
 
 #include <stdexcept>
 

@@ -1,0 +1,19 @@
+// Parts of pipelay built as shared libraries of their own and loaded when first needed: the HDF5
+// checkpoint files (restart/) and the Amesos2 and Belos linear solvers (solver/optional/). Linked
+// into the program, their libraries (HDF5 with MPI, curl and TLS; Amesos2, Belos, Ifpack2 with
+// their third-party solvers: 47 of the program's 86 shared libraries) cost every run about 40 ms
+// of relocations before main(), half of its start-up, though the default banded solver needs none
+// of the solver ones and the checkpoints are written on a thread of their own (which then pays for
+// loading HDF5 while the stages run).
+#pragma once
+
+#include <string>
+
+namespace pipelay {
+
+// The address of `symbol` in plugin `library` (a file name such as "libpipelay_checkpoints.so"),
+// loaded on first use from the running program's folder, else from the build folder it was built
+// in. Thread-safe. Throws std::runtime_error naming the library, the folders and what failed.
+void* pluginSymbol(const std::string& library, const std::string& symbol);
+
+}  // namespace pipelay
