@@ -49,7 +49,8 @@ file(GLOB PIPELAY_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(pipelay_core STATIC ${PIPELAY_CORE_SOURCES})
 target_include_directories(pipelay_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/physics)
-target_link_libraries(pipelay_core PUBLIC Eigen3::Eigen yaml-cpp HDF5::HDF5 MPI::MPI_CXX Threads::Threads)
+target_link_libraries(pipelay_core PUBLIC Eigen3::Eigen yaml-cpp MPI::MPI_CXX Threads::Threads
+                      pipelay_plugins)
 # The stage drivers call the solver through its Trilinos-free header (nox_solver.h).
 target_link_libraries(pipelay_core PUBLIC pipelay_solver)
 target_compile_options(pipelay_core PRIVATE ${PIPELAY_WARNINGS})
@@ -93,9 +94,15 @@ target_compile_options(pipelay_optional_solvers PRIVATE ${PIPELAY_WARNINGS})
 # The block-tridiagonal LU's 6x6 products, as the element loops above.
 set_source_files_properties(src/solver/banded_solver.cpp PROPERTIES COMPILE_OPTIONS -O3)
 
+# The checkpoint files: the only code that links HDF5.
+add_library(pipelay_checkpoints MODULE restart/hdf5/hdf5_checkpoint_file.cpp)
+target_include_directories(pipelay_checkpoints PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(pipelay_checkpoints PRIVATE HDF5::HDF5 MPI::MPI_C)
+target_compile_options(pipelay_checkpoints PRIVATE ${PIPELAY_WARNINGS})
+
 add_executable(pipelay src/app/main.cpp)
 target_link_libraries(pipelay PRIVATE pipelay_core pipelay_solver)
-add_dependencies(pipelay pipelay_optional_solvers)
+add_dependencies(pipelay pipelay_optional_solvers pipelay_checkpoints)
 target_compile_options(pipelay PRIVATE ${PIPELAY_WARNINGS})
 
 enable_testing()

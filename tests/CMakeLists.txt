@@ -19,7 +19,7 @@ if(PIPELAY_MPI_TEST_SOURCES)
   target_link_libraries(pipelay_mpi_tests PRIVATE pipelay_core GTest::gtest)
   target_compile_options(pipelay_mpi_tests PRIVATE ${PIPELAY_WARNINGS})
   target_compile_definitions(pipelay_mpi_tests PRIVATE PIPELAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_dependencies(pipelay_mpi_tests pipelay_optional_solvers)  # GMRES on two ranks
+  add_dependencies(pipelay_mpi_tests pipelay_optional_solvers pipelay_checkpoints)
   add_test(NAME mpi.two_ranks
            COMMAND ${MPIEXEC_EXECUTABLE} -np 2 --allow-run-as-root --oversubscribe
                    $<TARGET_FILE:pipelay_mpi_tests>)
