@@ -1,8 +1,10 @@
 // Tests of the Trilinos solver layer (src/solver): NewtonSolver with each linear solver on a chain
 // of nonlinear springs, checked against an independent dense Newton (Eigen) and the residual itself;
-// convergence rate, failure reporting, solver selection and the Tpetra value-layout assumption.
+// convergence rate, failure reporting, solver selection and the Tpetra value-layout assumption;
+// the banded solver's solves with A and with A^T through its Thyra factory, against dense LUs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -10,6 +12,18 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Dense>
+
+#include <Teuchos_ParameterList.hpp>
+#include <Thyra_DetachedMultiVectorView.hpp>
+#include <Thyra_LinearOpWithSolveBase.hpp>
+#include <Thyra_LinearOpWithSolveFactoryHelpers.hpp>
+#include <Thyra_MultiVectorStdOps.hpp>
+#include <Thyra_TpetraThyraWrappers.hpp>
+#include <Tpetra_CrsMatrix.hpp>
+
+#include "solver/banded_solver.h"
+#include "solver/jacobian_structure.h"
 #include "solver/layout_check.h"
 #include "solver/nox_solver.h"
 #include "solver/parallel.h"
@@ -370,6 +384,190 @@ TEST(SolverLayer, BandedSolverFallsBackWhenABlockPivotVanishes) {
   ASSERT_TRUE(report.converged) << report.failure;
   const Eigen::VectorXd exact = problem.exact();
   EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(x.data(), x.size()) - exact).norm(), 1e-9 * exact.norm());
+}
+
+}  // namespace
+}  // namespace pipelay
+
+namespace pipelay {
+namespace {
+
+// The banded solver's solves with A^T (Thyra::TRANS), which nothing above reaches (NOX solves with
+// the Jacobian only), called directly through its Thyra factory on a Tpetra matrix in the
+// BlockGraph layout and checked, with the solves with A, against dense LUs (Eigen, full pivoting)
+// of A and A^T.
+
+using solver_detail::CrsMatrix;
+using Lo = CrsMatrix::local_ordinal_type;
+using Go = CrsMatrix::global_ordinal_type;
+using Node = CrsMatrix::node_type;
+
+// `nodes` nodes on one rank, node i coupled to i-1, i, i+1: the layout the block LU recognises.
+BlockGraph chainGraph(int nodes) {
+  BlockGraph g;
+  g.globalNodeCount = nodes;
+  g.rowStart.push_back(0);
+  for (int r = 0; r < nodes; ++r) {
+    g.ownedNodes.push_back(r);
+    g.overlapNodes.push_back(r);
+    for (int c = std::max(0, r - 1); c <= std::min(nodes - 1, r + 1); ++c) g.columns.push_back(c);
+    g.rowStart.push_back(static_cast<int>(g.columns.size()));
+  }
+  return g;
+}
+
+// A dense matrix with the sparsity of chainGraph, as a Thyra operator around a Tpetra::CrsMatrix
+// whose local CSR values are written in the BlockGraph layout (what NewtonSolver hands the solver).
+Teuchos::RCP<const Thyra::LinearOpBase<double>> crsOperator(const BlockGraph& g,
+                                                             const Eigen::MatrixXd& A) {
+  const solver_detail::JacobianStructure s = solver_detail::buildJacobianStructure(g);
+  auto matrix = Teuchos::rcp(new CrsMatrix(s.graph));
+  matrix->resumeFill();
+  {
+    auto values = matrix->getLocalMatrixHost().values;
+    for (int r = 0; r < g.ownedCount(); ++r)
+      for (int k = g.rowStart[r]; k < g.rowStart[r + 1]; ++k)
+        for (int a = 0; a < 6; ++a)
+          for (int b = 0; b < 6; ++b)
+            values(g.valueIndex(r, a, k, b)) = A(6 * r + a, 6 * g.columns[k] + b);
+  }
+  matrix->fillComplete();
+  const auto space = Thyra::createVectorSpace<double, Lo, Go, Node>(s.rowMap);
+  return Thyra::tpetraLinearOp<double, Lo, Go, Node>(space, space, matrix);
+}
+
+// Random, non-symmetric, on the chain sparsity with all 36 entries of every block non-zero:
+// diagonal blocks 20 I + U(-1, 1), off-diagonal blocks U(-1, 1). A point row (and a point column)
+// then holds at most 17 off-diagonal entries below 1 in magnitude against a diagonal above 19: A
+// and A^T are strictly diagonally dominant by more than 2, for any seed. So block LU without
+// pivoting across blocks is stable (the Schur complements stay dominant), and |A^-1|_inf < 1/2
+// (Varah), |A|_inf < 38: cond_inf(A) < 19, likewise for A^T.
+Eigen::MatrixXd randomChainMatrix(int nodes, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * nodes, 6 * nodes);
+  for (int r = 0; r < nodes; ++r)
+    for (int c = std::max(0, r - 1); c <= std::min(nodes - 1, r + 1); ++c)
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b)
+          A(6 * r + a, 6 * c + b) = (r == c && a == b ? 20.0 : 0.0) + u(rng);
+  return A;
+}
+
+// op(A) X = B by the LOWS. One column goes in a Thyra::TpetraVector (the solver's in-place path,
+// the one NOX takes), several in a multivector (its detached-view path). X starts as NaN: a direct
+// solve must overwrite it, not start from it.
+Eigen::MatrixXd thyraSolve(const Thyra::LinearOpWithSolveBase<double>& lows, Thyra::EOpTransp t,
+                           const Eigen::MatrixXd& B) {
+  const auto space = lows.domain();  // square: the range too
+  const int m = static_cast<int>(B.cols());
+  Teuchos::RCP<Thyra::MultiVectorBase<double>> b, x;
+  if (m == 1) {
+    b = Thyra::createMember(space);
+    x = Thyra::createMember(space);
+  } else {
+    b = Thyra::createMembers(space, m);
+    x = Thyra::createMembers(space, m);
+  }
+  {
+    Thyra::DetachedMultiVectorView<double> v(*b);
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < B.rows(); ++i) v(i, j) = B(i, j);
+  }
+  Thyra::assign(x.ptr(), std::numeric_limits<double>::quiet_NaN());
+  const Thyra::SolveStatus<double> status = Thyra::solve<double>(lows, t, *b, x.ptr());
+  EXPECT_EQ(status.solveStatus, Thyra::SOLVE_STATUS_CONVERGED);
+  Eigen::MatrixXd X(B.rows(), m);
+  const Thyra::ConstDetachedMultiVectorView<double> v(*x);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < B.rows(); ++i) X(i, j) = v(i, j);
+  return X;
+}
+
+// max over the columns of |X_j - R_j| / |R_j|.
+double columnRelativeError(const Eigen::MatrixXd& X, const Eigen::MatrixXd& R) {
+  return ((X - R).colwise().norm().array() / R.colwise().norm().array()).maxCoeff();
+}
+
+// Solves (S A) x = b and (S A)^T y = b by the banded solver ("Method" = method) for random b (one
+// column and two), S = diag(rowScale) exact (powers of two), and compares with the dense LUs of A
+// and A^T:  (S A) x = b  <=>  x = A^-1 S^-1 b,   (S A)^T y = b  <=>  y = S^-1 A^-T b.
+// The errors are measured as those of the unscaled problems, |x - x_ref| and |S (y - y_ref)|
+// relative to |x_ref| and |S y_ref|: that is what a componentwise backward-stable solve of the
+// scaled system bounds (a componentwise perturbation of S A is one of A, of the same relative
+// size), and it weighs y's components of the scaled-up rows, 2^33 smaller than the others, by
+// their row scale instead of letting them vanish in the norm.
+//
+// Tolerance 1e-12: a backward-stable solve errs by about cond(A) n eps, below 19 * 54 * 1.1e-16
+// = 1.1e-13 here (cond_inf < 19, randomChainMatrix), and the dense reference by as much. Measured:
+// 1e-16 to 2e-15 (cond_2(A) = 1.1 to 1.4; the band LU, pivoting on unscaled rows, is the 2e-15 on
+// the scaled matrix). A wrong solve (sign, transpose, pivot order, a missing block) errs by O(1).
+//
+// With "auto" the block LU must have answered, both times: every block-LU solution whose backward
+// error stays above 1e-12 after refinement is silently replaced by the band LU's, so without this
+// check a broken block-LU transposed solve would pass on the fallback's answer.
+void checkSolvesWithTranspose(const std::string& method, const Eigen::MatrixXd& A,
+                              const Eigen::VectorXd& rowScale, std::mt19937& rng) {
+  const int n = static_cast<int>(A.rows());
+  const auto factory = solver_detail::makeBandedLowsFactory();
+  auto parameters = Teuchos::rcp(new Teuchos::ParameterList);
+  parameters->set("Method", method);
+  factory->setParameterList(parameters);
+  const auto lows =
+      Thyra::linearOpWithSolve(*factory, crsOperator(chainGraph(n / 6), rowScale.asDiagonal() * A));
+  ASSERT_TRUE(Thyra::solveSupports(*lows, Thyra::NOTRANS));
+  ASSERT_TRUE(Thyra::solveSupports(*lows, Thyra::TRANS));
+  const std::string factorisation = method == "auto" ? "block-tridiagonal LU" : "LAPACK band LU";
+
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(A), luTransposed(A.transpose());
+  const auto S = rowScale.asDiagonal();
+  const auto inverseS = rowScale.cwiseInverse().asDiagonal();
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int columns : {1, 2}) {
+    SCOPED_TRACE(std::to_string(columns) + " right-hand side(s)");
+    Eigen::MatrixXd B(n, columns);
+    for (int j = 0; j < columns; ++j)
+      for (int i = 0; i < n; ++i) B(i, j) = u(rng);
+
+    const Eigen::MatrixXd x = thyraSolve(*lows, Thyra::NOTRANS, B);
+    const Eigen::MatrixXd xReference = lu.solve(inverseS * B);
+    EXPECT_LT(columnRelativeError(x, xReference), 1e-12);
+    EXPECT_NE(lows->description().find(factorisation), std::string::npos)
+        << "after A x = b: " << lows->description();
+
+    const Eigen::MatrixXd y = thyraSolve(*lows, Thyra::TRANS, B);
+    const Eigen::MatrixXd yReference = inverseS * luTransposed.solve(B);
+    EXPECT_LT(columnRelativeError(S * y, S * yReference), 1e-12);
+    EXPECT_NE(lows->description().find(factorisation), std::string::npos)
+        << "after A^T y = b: " << lows->description();
+  }
+}
+
+TEST(SolverLayer, BandedSolverSolvesWithTheTranspose) {
+  std::mt19937 rng(31);
+  for (const std::string method : {"auto", "band"})
+    for (int nodes : {1, 2, 9}) {  // one diagonal block alone; the ends only; an interior
+      SCOPED_TRACE(method + ", " + std::to_string(nodes) + " nodes");
+      const Eigen::MatrixXd A = randomChainMatrix(nodes, rng);
+      checkSolvesWithTranspose(method, A, Eigen::VectorXd::Ones(6 * nodes), rng);
+    }
+}
+
+// The same with rows 10 orders of magnitude apart, as in Jacobians with prescribed DOF (identity
+// rows) next to stiffness rows of 1e10: rows 0 and 3 of the first block row scaled by 2^33
+// (8.6e9), the other rows of that block row and of the rest as they were. The block LU scales the
+// rows of each diagonal block before pivoting (the pivot choice and the tiny-pivot test would
+// otherwise follow units), and its backward-error check is componentwise for this spread; both
+// act on the transposed solve too, where the scaling turns into a column scaling of A^T.
+TEST(SolverLayer, BandedSolverSolvesWithTheTransposeOfARowScaledMatrix) {
+  std::mt19937 rng(37);
+  for (const std::string method : {"auto", "band"})
+    for (int nodes : {1, 2, 9}) {
+      SCOPED_TRACE(method + ", " + std::to_string(nodes) + " nodes");
+      const Eigen::MatrixXd A = randomChainMatrix(nodes, rng);
+      Eigen::VectorXd rowScale = Eigen::VectorXd::Ones(6 * nodes);
+      rowScale[0] = rowScale[3] = std::ldexp(1.0, 33);
+      checkSolvesWithTranspose(method, A, rowScale, rng);
+    }
 }
 
 }  // namespace
