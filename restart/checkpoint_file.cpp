@@ -16,6 +16,8 @@ std::string fnv1aHex(const void* data, std::size_t size) {
 
 std::string fnv1aHex(const std::string& text) { return fnv1aHex(text.data(), text.size()); }
 
+void loadCheckpointFiles() { pluginSymbol(kCheckpointPlugin, kWriteCheckpointEntry); }
+
 void writeCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
   reinterpret_cast<WriteCheckpointEntry>(pluginSymbol(kCheckpointPlugin, kWriteCheckpointEntry))(
       path, checkpoint);

@@ -44,6 +44,9 @@ void writeCheckpoint(const std::string& path, const Checkpoint& checkpoint);
 // read. Throws CheckpointError otherwise.
 Checkpoint readCheckpoint(const std::string& path);
 
+// Loads the HDF5 plugin behind the two functions above now (~20 ms; their first call would).
+void loadCheckpointFiles();
+
 // FNV-1a 64-bit over bytes, as 16 lower-case hex digits: the checkpoint checksum, and what callers
 // use to hash a scene's text.
 std::string fnv1aHex(const void* data, std::size_t size);

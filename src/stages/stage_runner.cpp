@@ -681,6 +681,8 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
   checkpointDirectory_ = options.checkpointDirectory;
   if (checkpointDirectory_.empty() && !options.outputDirectory.empty())
     checkpointDirectory_ = options.outputDirectory + "/checkpoints";
+  // The checkpoints' thread loads the HDF5 plugin while the first stage runs.
+  if (!checkpointDirectory_.empty() && mpiRank() == 0) checkpointWriter_.submit(loadCheckpointFiles);
   size_t first = 0;
   if (options.restart) first = static_cast<size_t>(restore(*options.restart, options.fromStage));
   // The sea moves only in dynamic stages: static stages (setting the pipe up) are in still water,
