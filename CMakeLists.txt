@@ -70,7 +70,6 @@ target_include_directories(pipelay_plugins PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pipelay_plugins PRIVATE PIPELAY_PLUGIN_DIR="${CMAKE_BINARY_DIR}")
 target_link_libraries(pipelay_plugins PUBLIC ${CMAKE_DL_LIBS})
 target_compile_options(pipelay_plugins PRIVATE ${PIPELAY_WARNINGS})
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The solver layer: the only code that includes Trilinos headers. The libraries of NOX, Thyra and
 # Tpetra only: the optional linear solvers (Amesos2, Belos, Ifpack2) are a plugin.
@@ -91,6 +90,7 @@ target_include_directories(pipelay_optional_solvers PRIVATE ${CMAKE_SOURCE_DIR}/
 target_link_libraries(pipelay_optional_solvers PRIVATE ${Trilinos_LIBRARIES} ${Trilinos_TPL_LIBRARIES}
                       MPI::MPI_CXX)
 target_compile_options(pipelay_optional_solvers PRIVATE ${PIPELAY_WARNINGS})
+set_target_properties(pipelay_optional_solvers PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The block-tridiagonal LU's 6x6 products, as the element loops above.
 set_source_files_properties(src/solver/banded_solver.cpp PROPERTIES COMPILE_OPTIONS -O3)
 
@@ -99,6 +99,7 @@ add_library(pipelay_checkpoints MODULE restart/hdf5/hdf5_checkpoint_file.cpp)
 target_include_directories(pipelay_checkpoints PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(pipelay_checkpoints PRIVATE HDF5::HDF5 MPI::MPI_C)
 target_compile_options(pipelay_checkpoints PRIVATE ${PIPELAY_WARNINGS})
+set_target_properties(pipelay_checkpoints PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(pipelay src/app/main.cpp)
 target_link_libraries(pipelay PRIVATE pipelay_core pipelay_solver)

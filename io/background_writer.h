@@ -1,6 +1,6 @@
-// Runs output jobs (each formats and writes a file) one after another on a thread of its own, so
-// that a time stepping loop does not wait for the formatting and the file system: the J-lay's
-// 180 ParaView frames took a tenth of its time stepping on the solver's thread.
+// Runs jobs (each formats and writes a file: ParaView frames, checkpoints) one after another on a
+// thread of its own, so that a time stepping loop does not wait for the formatting and the file
+// system: the J-lay's 180 ParaView frames took a tenth of its time stepping on the solver's thread.
 //
 // Jobs run in the order they were submitted. The first job that throws stops none of the others;
 // its exception is rethrown by the next submit() or wait(), so an output failure still ends the

@@ -99,7 +99,9 @@ class PhysicsModule {
   // addPair of that element's nodes (in that order), computed from that element alone, besides
   // round-off and added mass at its nodes. The assembly may then run the module on a few
   // elements at a time and sum every such module's pair before it reaches the Jacobian
-  // (assembly/element_sums.h).
+  // (assembly/element_sums.h). Its round-off and added mass go to the rows directly, in element
+  // order: with one such module adding each (the beam, hydrodynamics), a row's totals do not
+  // depend on how the elements were cut into chunks.
   virtual bool elementWise() const { return false; }
   // Called before the Newton iterations of a step, with the step's start configuration and the
   // time the step solves for: a module may prepare what stays fixed during the step (the sea at

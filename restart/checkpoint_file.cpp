@@ -16,17 +16,43 @@ std::string fnv1aHex(const void* data, std::size_t size) {
 
 std::string fnv1aHex(const std::string& text) { return fnv1aHex(text.data(), text.size()); }
 
-void loadCheckpointFiles() { pluginSymbol(kCheckpointPlugin, kWriteCheckpointEntry); }
+namespace {
+
+// The plugin's entry point `name` (Entry: the type of its declaration in checkpoint_plugin.h); a
+// plugin that cannot be loaded is a CheckpointError saying what the checkpoint was for.
+template <class Entry>
+Entry* entryPoint(const char* name, const std::string& what) {
+  try {
+    return reinterpret_cast<Entry*>(pluginSymbol(kCheckpointPlugin, name));
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void findCheckpointFiles() {
+  try {
+    pluginPath(kCheckpointPlugin);
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(std::string("checkpoints: ") + e.what());
+  }
+}
+
+void loadCheckpointFiles() {
+  entryPoint<decltype(pipelay_open_checkpoint_files)>("pipelay_open_checkpoint_files",
+                                                      "checkpoints")();
+}
 
 void writeCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
-  reinterpret_cast<WriteCheckpointEntry>(pluginSymbol(kCheckpointPlugin, kWriteCheckpointEntry))(
-      path, checkpoint);
+  entryPoint<decltype(pipelay_write_checkpoint)>("pipelay_write_checkpoint",
+                                                 "cannot write checkpoint '" + path + "'")(path, checkpoint);
 }
 
 Checkpoint readCheckpoint(const std::string& path) {
   Checkpoint checkpoint;
-  reinterpret_cast<ReadCheckpointEntry>(pluginSymbol(kCheckpointPlugin, kReadCheckpointEntry))(
-      path, checkpoint);
+  entryPoint<decltype(pipelay_read_checkpoint)>("pipelay_read_checkpoint",
+                                                "cannot read checkpoint '" + path + "'")(path, checkpoint);
   return checkpoint;
 }
 

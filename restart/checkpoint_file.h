@@ -44,8 +44,13 @@ void writeCheckpoint(const std::string& path, const Checkpoint& checkpoint);
 // read. Throws CheckpointError otherwise.
 Checkpoint readCheckpoint(const std::string& path);
 
-// Loads the HDF5 plugin behind the two functions above now (~20 ms; their first call would).
+// The two functions above come from a plugin (restart/hdf5/), which loads HDF5. One thread at a
+// time may call them: HDF5 is not thread-safe.
+// Loads the plugin and initialises HDF5 now (~20 ms; the first call above would). While MPI runs
+// only the main thread may call it: HDF5's initialisation registers with MPI.
 void loadCheckpointFiles();
+// Throws CheckpointError when the plugin cannot be found (cheap: a run checks before its stages).
+void findCheckpointFiles();
 
 // FNV-1a 64-bit over bytes, as 16 lower-case hex digits: the checkpoint checksum, and what callers
 // use to hash a scene's text.

@@ -24,7 +24,7 @@ TEST(PluginLibrary, FindsTheOptionalSolversAndNamesWhatIsMissing) {
             nullptr);
   const std::string noLibrary = messageOf("libpipelay_no_such_plugin.so", "f");
   EXPECT_NE(noLibrary.find("libpipelay_no_such_plugin.so"), std::string::npos) << noLibrary;
-  EXPECT_NE(noLibrary.find("missing"), std::string::npos) << noLibrary;
+  EXPECT_NE(noLibrary.find("cannot find"), std::string::npos) << noLibrary;
   const std::string noSymbol = messageOf(solver_detail::kOptionalSolversPlugin, "no_such_function");
   EXPECT_NE(noSymbol.find("no_such_function"), std::string::npos) << noSymbol;
 }

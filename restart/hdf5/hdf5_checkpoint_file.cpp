@@ -493,6 +493,10 @@ Checkpoint readContents(hid_t file, const Errors& errors) {
 
 }  // namespace pipelay
 
+extern "C" void pipelay_open_checkpoint_files() {
+  if (H5open() < 0) throw pipelay::CheckpointError("checkpoints: HDF5 cannot be initialised");
+}
+
 extern "C" void pipelay_write_checkpoint(const std::string& path,
                                          const pipelay::Checkpoint& checkpoint) {
   using namespace pipelay;

@@ -11,9 +11,12 @@
 
 namespace pipelay {
 
-// The address of `symbol` in plugin `library` (a file name such as "libpipelay_checkpoints.so"),
-// loaded on first use from the running program's folder, else from the build folder it was built
-// in. Thread-safe. Throws std::runtime_error naming the library, the folders and what failed.
+// Where plugin `library` (a file name such as "libpipelay_checkpoints.so") is: in the running
+// program's folder, else in the build folder it was built in. Throws std::runtime_error naming the
+// library and the folders when it is in neither.
+std::string pluginPath(const std::string& library);
+// The address of `symbol` in plugin `library`, loaded on first use. Thread-safe: two threads may
+// load two plugins at once. Throws std::runtime_error naming the library and what failed.
 void* pluginSymbol(const std::string& library, const std::string& symbol);
 
 }  // namespace pipelay

@@ -697,7 +697,7 @@ struct NewtonSolver::Impl {
   // from a plugin, loaded only for them (plugins/plugin_library.h).
   RCP<const Thyra::LinearOpWithSolveFactoryBase<double>> buildLinearSolver(int ranks) {
     if (solverName == "banded") return solver_detail::makeBandedLowsFactory();
-    const auto make = reinterpret_cast<solver_detail::MakeOptionalSolver>(
+    const auto make = reinterpret_cast<decltype(&pipelay_make_optional_solver)>(
         pluginSymbol(solver_detail::kOptionalSolversPlugin, solver_detail::kMakeOptionalSolver));
     solver_detail::LowsFactory factory;
     make(solverName.c_str(), ranks, noxVerbose(), &factory);

@@ -62,6 +62,8 @@ ParallelSession::ParallelSession(int* argc, char*** argv) {
   singleRankSession() = mpiSize() == 1;
 }
 
+bool mpiRunning() { return mpiActive(); }
+
 ParallelSession::~ParallelSession() {
   singleRankSession() = false;
   scopeGuard().reset();  // MPI_Finalize

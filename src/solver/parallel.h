@@ -20,6 +20,9 @@ class ParallelSession {
 
 int mpiRank();
 int mpiSize();
+// True while this process runs MPI (it was started by mpirun): MPI was initialised for one
+// thread, so only the main thread may call it (or call a library that does, such as HDF5).
+bool mpiRunning();
 double globalSum(double local);
 double globalMax(double local);
 // Ends every rank at once (MPI_Abort): for an error one rank met alone, where the others would

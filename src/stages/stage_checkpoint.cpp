@@ -203,6 +203,7 @@ void StageRunner::writeCheckpointFile(const std::string& directory, const std::s
   settleCheckpoints();
   auto cp = std::make_shared<const Checkpoint>(makeCheckpoint(stage, progress));  // collective
   if (mpiRank() != 0) return;
+  ++checkpointsWritten_;
   checkpointWriter_.submit([cp, directory, name] {
     std::filesystem::create_directories(directory);
     writeCheckpoint(directory + "/" + name, *cp);

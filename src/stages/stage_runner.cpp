@@ -558,7 +558,9 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
       // Keep the last two: the newest, and the one before in case the newest is damaged.
       stageCheckpoints_.push_back(checkpointDirectory_ + "/" + name);
       if (stageCheckpoints_.size() > 2) {
-        if (root) std::filesystem::remove(stageCheckpoints_.front());
+        // After the newest is written (the checkpoints' jobs run in order), not while it is.
+        if (root)
+          checkpointWriter_.submit([old = stageCheckpoints_.front()] { std::filesystem::remove(old); });
         stageCheckpoints_.erase(stageCheckpoints_.begin());
       }
     }
@@ -681,8 +683,22 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
   checkpointDirectory_ = options.checkpointDirectory;
   if (checkpointDirectory_.empty() && !options.outputDirectory.empty())
     checkpointDirectory_ = options.outputDirectory + "/checkpoints";
-  // The checkpoints' thread loads the HDF5 plugin while the first stage runs.
-  if (!checkpointDirectory_.empty() && mpiRank() == 0) checkpointWriter_.submit(loadCheckpointFiles);
+  if (!checkpointDirectory_.empty() && mpiRank() == 0) {
+    findCheckpointFiles();  // before any stage runs
+    if (mpiRunning()) {
+      // HDF5's initialisation registers with MPI, which only this thread may call.
+      ScopedTimer timer(timers_, "checkpoint plugin load");
+      loadCheckpointFiles();
+    } else {
+      // On the checkpoints' thread, while the first stage runs.
+      checkpointWriter_.submit([this] {
+        const auto start = std::chrono::steady_clock::now();
+        loadCheckpointFiles();
+        checkpointLoadSeconds_ =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      });
+    }
+  }
   size_t first = 0;
   if (options.restart) first = static_cast<size_t>(restore(*options.restart, options.fromStage));
   // The sea moves only in dynamic stages: static stages (setting the pipe up) are in still water,
@@ -705,9 +721,12 @@ std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {
   settleCheckpoints();  // the last one (its time joins the checkpoints', not as a call of its own)
   timers_.entry("checkpoint").seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - settling).count();
-  if (checkpointWriter_.jobsRun() > 0)
-    timers_.add("checkpoints, background thread", checkpointWriter_.jobSeconds(),
-                checkpointWriter_.jobsRun());
+  // Read after settleCheckpoints: the jobs that wrote them have finished.
+  if (checkpointLoadSeconds_ > 0)
+    timers_.add("checkpoint plugin load, background thread", checkpointLoadSeconds_);
+  if (checkpointsWritten_ > 0)
+    timers_.add("checkpoints, background thread",
+                checkpointWriter_.jobSeconds() - checkpointLoadSeconds_, checkpointsWritten_);
   environment_.waves = sea_;
   problem_.setInactiveModules({});
   std::vector<SummaryLine> lines = summary();

@@ -165,8 +165,11 @@ class StageRunner {
   std::map<std::string, Extremes> envelope_;
   std::string checkpointDirectory_;        // empty: no checkpoints
   std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first
+  int checkpointsWritten_ = 0;        // by the root, so far
+  double checkpointLoadSeconds_ = 0;  // loading their plugin on the thread below
   // The root's checkpoint writes: one at a time, and the only HDF5 calls during a run (the
-  // library is not thread-safe; a restart reads its checkpoint before any is written).
+  // library is not thread-safe; a restart reads its checkpoint before any is written). Declared
+  // after what its jobs write: destroyed first, it waits for them.
   BackgroundWriter checkpointWriter_;
   std::vector<std::string> historyLabels_;  // the current stage's history figures, in column order
 };

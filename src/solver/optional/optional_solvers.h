@@ -12,11 +12,13 @@ namespace solver_detail {
 
 using LowsFactory = Teuchos::RCP<const Thyra::LinearOpWithSolveFactoryBase<double>>;
 
-// Sets *factory to the factory of linear solver `name` ("klu2" or "gmres") for a problem on
-// `ranks` MPI ranks; `verbose`: GMRES reports its iterations. The plugin's entry point.
-using MakeOptionalSolver = void (*)(const char* name, int ranks, bool verbose, LowsFactory* factory);
 constexpr const char* kOptionalSolversPlugin = "libpipelay_optional_solvers.so";
 constexpr const char* kMakeOptionalSolver = "pipelay_make_optional_solver";
 
 }  // namespace solver_detail
 }  // namespace pipelay
+
+// The plugin's entry point: sets *factory to the factory of linear solver `name` ("klu2" or
+// "gmres") for a problem on `ranks` MPI ranks; `verbose`: GMRES reports its iterations.
+extern "C" void pipelay_make_optional_solver(const char* name, int ranks, bool verbose,
+                                             pipelay::solver_detail::LowsFactory* factory);
