@@ -203,7 +203,7 @@ void StaticProblem::gather(const Configuration& trial, Part& part, double* resid
   // The element-wise modules a chunk of elements at a time, each element's contributions summed
   // (element_sums.h); their times are summed over the chunks, one call per evaluation.
   auto chunked = [&](const PhysicsModule& m) {
-    return getenv("NOSUMS") ? false : m.elementWise() && !(stepEndResidual && m.actsAtStepEnd());
+    return m.elementWise() && !(stepEndResidual && m.actsAtStepEnd());
   };
   std::vector<double>& seconds = part.moduleSeconds;
   seconds.assign(modules_.size(), 0.0);
