@@ -229,5 +229,28 @@ TEST_P(TwoThreads, EvaluateLikeOneAndReportAnUnusableIterate) {
 
 INSTANTIATE_TEST_SUITE_P(StaticProblem, TwoThreads, ::testing::Values(4, 40));
 
+// A converged increment that has not made a support's prescribed displacement is refused: the
+// residual's prescribed rows (metres) hide under a limit in newtons.
+TEST(StaticProblem, AnIncrementThatMissesAPrescribedDisplacementIsRefused) {
+  const PipeOnSeabed scene;
+  const DofMap map = DofMap::build(scene.model, 0, 1);
+  Timers timers;
+  StaticProblem problem(scene.model, scene.environment, scene.modules, map, timers, 1);
+  NodalConstraint lift;
+  lift.node = scene.model.nodeCount() - 1;
+  lift.prescribed = {true, true, true, false, false, false};
+  lift.increment << 0, 0, 0.375, 0, 0, 0;
+  problem.setStep(Configuration::reference(scene.model), 1.0, {lift}, {});
+  std::vector<double> increment(6 * scene.model.nodeCount(), 0.0);
+  increment[6 * lift.node + 2] = 0.375 * (1 + 1e-12);  // met, to round-off
+  EXPECT_EQ(problem.missedPrescribed(increment), "");
+  increment[6 * lift.node + 2] = 0.375 * 1e-3;  // a line search's first sliver
+  const std::string reason = problem.missedPrescribed(increment);
+  EXPECT_NE(reason.find("node " + std::to_string(lift.node) + " DOF 2"), std::string::npos) << reason;
+  increment[6 * lift.node + 2] = 0.375;
+  increment[6 * lift.node] = 1e-6;  // a fixed DOF moved
+  EXPECT_NE(problem.missedPrescribed(increment), "");
+}
+
 }  // namespace
 }  // namespace pipelay

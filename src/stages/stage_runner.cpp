@@ -305,7 +305,9 @@ std::map<StageRunner::LoadKey, Vector6d> StageRunner::stageLoads(const StageSpec
 bool StageRunner::accept(const std::vector<double>& increment, SolveReport& report,
                          Configuration& next) {
   next = problem_.applyIncrement(increment);
-  const std::string reason = problem_.checkConverged(next);
+  const std::string missed = problem_.missedPrescribed(increment);  // collective
+  const std::string rejected = problem_.checkConverged(next);       // collective
+  const std::string& reason = missed.empty() ? rejected : missed;
   if (reason.empty()) return true;
   report.converged = false;
   report.failure = "converged to a state the model rejects: " + reason;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 
 #include "solver/parallel.h"
@@ -481,6 +482,24 @@ std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuratio
   std::vector<Vector6d> out(model_.nodeCount());
   for (int n = 0; n < model_.nodeCount(); ++n) out[n] = Eigen::Map<const Vector6d>(all.data() + 6 * n);
   return out;
+}
+
+std::string StaticProblem::missedPrescribed(const std::vector<double>& increment) const {
+  // Newton's first full step meets these linear equations to round-off, ~1e-16 of the increment.
+  constexpr double kRelative = 1e-8, kAbsolute = 1e-10;  // m or rad
+  for (const NodalConstraint& c : constraints_)
+    for (int i = 0; i < 6; ++i) {
+      if (!c.prescribed[i]) continue;
+      const double reached = increment[6 * c.node + i], wanted = c.increment[i];
+      if (std::abs(reached - wanted) <= kRelative * std::abs(wanted) + kAbsolute) continue;
+      std::ostringstream s;
+      s << "node " << c.node << " DOF " << i << " moved " << reached << " of its prescribed "
+        << wanted << " (" << (i < 3 ? "m" : "rad") << ")";
+      globalMax(1.0);  // collective, like the call below on the ranks that found nothing
+      return s.str();
+    }
+  if (globalMax(0.0) > 0) return "a prescribed DOF on another rank missed its value";
+  return {};
 }
 
 std::string StaticProblem::checkConverged(const Configuration& configuration) const {

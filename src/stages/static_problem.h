@@ -116,6 +116,11 @@ class StaticProblem : public NonlinearProblem {
                                        bool predictPrescribed = false) const;
   // Why a converged state is not acceptable, from every module (empty when it is). Collective.
   std::string checkConverged(const Configuration& configuration) const;
+  // Why a converged increment (6 values per global node) is not acceptable: a prescribed DOF it
+  // misses (empty when none). The residual measures the prescribed rows, x_p - prescribed value,
+  // in metres and radians against a limit in newtons: a line search that barely left its start
+  // could pass it with a support's displacement not made at all. Collective.
+  std::string missedPrescribed(const std::vector<double>& increment) const;
   // start (+) increment for every node; increment holds 6 values per global node.
   Configuration applyIncrement(const std::vector<double>& increment) const;
   // Support reactions (force, moment) per global node at a configuration: the residual of the
