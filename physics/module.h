@@ -95,6 +95,14 @@ class PhysicsModule {
   // carries a contact force into the step after the node has left the seabed, which kicks it back
   // up; in the dynamic J-lay at dt = 0.05 s seabed nodes bounced 0.6 m high after 45 s.
   virtual bool actsAtStepEnd() const { return false; }
+  // Whether its contributions are element by element: for each element of context.elements one
+  // addPair of that element's nodes (in that order), computed from that element alone, besides
+  // round-off and added mass at its nodes. The assembly may then run the module on a few
+  // elements at a time and sum every such module's pair before it reaches the Jacobian
+  // (assembly/element_sums.h). Its round-off and added mass go to the rows directly, in element
+  // order: with one such module adding each (the beam, hydrodynamics), a row's totals do not
+  // depend on how the elements were cut into chunks.
+  virtual bool elementWise() const { return false; }
   // Called before the Newton iterations of a step, with the step's start configuration and the
   // time the step solves for: a module may prepare what stays fixed during the step (the sea at
   // that time, say). Evaluations at another time must not rely on it.

@@ -172,7 +172,8 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
 // gravity and the seabed (with its step-end part), each thread evaluating all of them on half of
 // the nodes; and an element that leaves its range (the beam throws std::domain_error, on either
 // thread) makes the iterate unusable on both, after which the next evaluation works.
-// Bit for bit, with a few elements and with many (each thread then has a long run of its own).
+// Bit for bit, also with more elements than an ElementSums chunk holds: 40 elements are summed in
+// chunks of 16, 16 and 8 on one thread, and of 16 and 4 on each of two.
 class TwoThreads : public ::testing::TestWithParam<int> {};
 
 TEST_P(TwoThreads, EvaluateLikeOneAndReportAnUnusableIterate) {

@@ -16,6 +16,7 @@ class CorotationalBeam : public PhysicsModule {
   // rotation). Its tangent is a1 velocityFactor K_t (I - P); the change of K_t and P with the
   // positions is neglected (it alters Newton's path, not the solution).
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  bool elementWise() const override { return true; }
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;
   // Rejects states with an element end bent more than kMaxLocalRotation from its chord, or a nodal
   // triad turned more than kMaxFrameAngle from the element frame about any axis.

@@ -62,6 +62,7 @@ class Buoyancy : public PhysicsModule {
   Buoyancy(const ModuleParameters& parameters, const Model& model);
   std::string name() const override { return "buoyancy"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  bool elementWise() const override { return true; }
   // "effective tension": the wall tension the beam reports plus q_b h at the element's middle,
   // T_e = T_w + p_e A_o - p_i A_i (Sparks): what a cable-model tool calls the tension.
   void addElementResults(const EvaluationContext& context, ElementResults& results) const override;

@@ -10,6 +10,7 @@ class Gravity : public PhysicsModule {
  public:
   std::string name() const override { return "gravity"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  bool elementWise() const override { return true; }
 };
 
 }  // namespace pipelay

@@ -102,13 +102,17 @@ WaterKinematics Hydrodynamics::stepWater(const EvaluationContext& c, int node,
 
 void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   const bool tangent = sink.wantsTangent();
-  // The water's motion once per node (two elements share each node; a sea of many components makes
-  // this the module's main cost). Per thread, kept from call to call: allocated and zeroed per call
-  // it cost 1.9 MB of memory traffic per evaluation at 10^4 elements.
+  // The water's motion once per node of the call (two elements share each node; a sea of many
+  // components makes this the module's main cost; a node where two chunks of elements meet is
+  // done once for each). Per thread, kept from call to call, and only this call's nodes marked
+  // unknown: the assembly calls the module on a few elements at a time (elementWise), and
+  // allocated and zeroed per call these cost 1.9 MB of memory traffic at 10^4 elements.
   thread_local std::vector<WaterKinematics> water;
   thread_local std::vector<char> known;
   water.resize(c.model.nodeCount());
-  known.assign(c.model.nodeCount(), 0);
+  known.resize(c.model.nodeCount());
+  for (int e : c.elements)
+    for (int node : c.model.elements[e].node) known[node] = 0;
   const bool stepSea = useStepSea(c);
   auto waterOf = [&](int node) -> const WaterKinematics& {
     if (!known[node]) {

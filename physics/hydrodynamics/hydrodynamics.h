@@ -17,6 +17,7 @@ class Hydrodynamics : public PhysicsModule {
   Hydrodynamics(const ModuleParameters& parameters, const Model& model);
   std::string name() const override { return "hydrodynamics"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
+  bool elementWise() const override { return true; }
   // With a sea evaluated per step (WaveField::linearisedPerStep): the water's motion at each node
   // and the surface over each element, at the start configuration and the step's time.
   void beginStep(const EvaluationContext& context) override;

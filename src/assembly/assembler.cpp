@@ -57,6 +57,16 @@ void Assembler::finish() {
 }
 
 void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) {
+  addPairRows(nodeA, nodeB, residual, tangent, nullptr);
+}
+
+void Assembler::addPairSum(int nodeA, int nodeB, const Vector12d& residual,
+                           const Matrix12d* tangent, const double squaredNorm[2]) {
+  addPairRows(nodeA, nodeB, residual, tangent, squaredNorm);
+}
+
+void Assembler::addPairRows(int nodeA, int nodeB, const Vector12d& residual,
+                            const Matrix12d* tangent, const double* squaredNorm) {
   // Row-major tangents (Matrix12d): block (i, j) starts at row 6 i, column 6 j, rows 12 apart.
   const int nodes[2] = {nodeA, nodeB};
   const bool withTangent = tangent && jacobian_;
@@ -64,7 +74,7 @@ void Assembler::addPair(int nodeA, int nodeB, const Vector12d& residual, const M
     const int r = rowOf(nodes[i]);
     if (r < 0) continue;
     Eigen::Map<Vector6d>(residual_ + 6 * r) += residual.segment<6>(6 * i);
-    forceSquared_[r] += residual.segment<6>(6 * i).squaredNorm();
+    forceSquared_[r] += squaredNorm ? squaredNorm[i] : residual.segment<6>(6 * i).squaredNorm();
     if (!withTangent) continue;
     for (int j = 0; j < 2; ++j) {
       const int k = map_.blockOf(r, map_.overlapIndex[nodes[j]]);

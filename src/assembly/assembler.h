@@ -38,6 +38,10 @@ class alignas(64) Assembler : public ContributionSink {
   int endRow() const { return endRow_; }
 
   void addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) override;
+  // A sum of several contributions to one pair (ElementSums), with the sums of their squared
+  // norms at each node (the force scale counts every contribution, not their sum).
+  void addPairSum(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent,
+                  const double squaredNorm[2]);
   void addNode(int node, const Vector6d& residual, const Matrix6d* tangent) override;
   bool wantsTangent() const override { return jacobian_ != nullptr; }
   void addRoundOff(int node, double force) override;
@@ -57,6 +61,9 @@ class alignas(64) Assembler : public ContributionSink {
   // Adds the 6x6 block at `tangent` (row-major, ld values from one row to the next) into Jacobian
   // block k of owned row r.
   void addBlock(int r, int k, const double* tangent, int ld);
+  // addPair and addPairSum: squaredNorm null means the residual's own.
+  void addPairRows(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent,
+                   const double* squaredNorm);
 
   // The row of `node` when it is one of this assembler's, else -1.
   int rowOf(int node) const {

@@ -1,6 +1,7 @@
 #include "stages/static_problem.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -200,8 +201,34 @@ void StaticProblem::gather(const Configuration& trial, Part& part, double* resid
   if (stepEndResidual) part.stepEnd.start(stepEndResidual, nullptr, nullptr);
   StepEndSink stepEnd(part.assembler, part.stepEnd,
                       timeStep_ ? 1 / (1 + timeStep_->alpha) : 1.0);
+  // The element-wise modules a chunk of elements at a time, each element's contributions summed
+  // (element_sums.h); their times are summed over the chunks, one call per evaluation.
+  auto chunked = [&](const PhysicsModule& m) {
+    return m.elementWise() && !(stepEndResidual && m.actsAtStepEnd());
+  };
+  std::vector<double>& seconds = part.moduleSeconds;
+  seconds.assign(modules_.size(), 0.0);
+  for (size_t first = 0; first < part.elements.size(); first += ElementSums::kCapacity) {
+    const size_t count = std::min<size_t>(ElementSums::kCapacity, part.elements.size() - first);
+    part.chunk.assign(part.elements.begin() + first, part.elements.begin() + first + count);
+    const EvaluationContext chunkContext = evaluationContext(trial, part.chunk);
+    part.sums.begin(model_, part.chunk.data(), static_cast<int>(count));
+    for (size_t m = 0; m < modules_.size(); ++m) {
+      if (!active(*modules_[m]) || !chunked(*modules_[m])) continue;
+      const auto start = std::chrono::steady_clock::now();
+      part.sums.nextModule();
+      modules_[m]->addContributions(chunkContext, part.sums);
+      seconds[m] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    part.sums.flush();
+  }
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!active(*modules_[m])) continue;
+    if (chunked(*modules_[m])) {
+      part.times[m]->seconds += seconds[m];
+      ++part.times[m]->calls;
+      continue;
+    }
     ScopedTimer timer(*part.times[m]);
     const bool atStepEnd = stepEndResidual && modules_[m]->actsAtStepEnd();
     modules_[m]->addContributions(context, atStepEnd ? static_cast<ContributionSink&>(stepEnd)

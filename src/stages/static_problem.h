@@ -19,6 +19,7 @@
 
 #include "assembly/assembler.h"
 #include "assembly/dof_map.h"
+#include "assembly/element_sums.h"
 #include "assembly/worker_thread.h"
 #include "environment.h"
 #include "model/configuration.h"
@@ -149,9 +150,12 @@ class StaticProblem : public NonlinearProblem {
   // the module timers it adds to.
   struct Part {
     Part(const DofMap& map, int firstRow, int endRow)
-        : assembler(map, firstRow, endRow), stepEnd(map, firstRow, endRow) {}
+        : assembler(map, firstRow, endRow), stepEnd(map, firstRow, endRow), sums(assembler) {}
     Assembler assembler, stepEnd;
+    ElementSums sums;  // the element-wise modules' contributions, into `assembler`
     std::vector<int> elements;
+    std::vector<int> chunk;             // gather's scratch: the elements of one ElementSums chunk
+    std::vector<double> moduleSeconds;  // and each module's time over the chunks
     std::vector<Timers::Entry*> times;  // per module
     std::vector<Timers::Entry> ownTimes;  // the worker's part: where `times` point
   };
