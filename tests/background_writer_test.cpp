@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <future>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -37,8 +38,16 @@ TEST(BackgroundWriter, RunsJobsInOrderOnItsOwnThread) {
 TEST(BackgroundWriter, AJobsExceptionReachesTheCallerOnceAndTheOtherJobsStillRun) {
   BackgroundWriter writer;
   std::atomic<int> ran{0};
-  writer.submit([] { throw std::runtime_error("disk full"); });
+  // The failing job waits until the second is queued: a submit after the failure would rethrow it
+  // (as the end of this test checks), so without the gate the second submit raced the first job.
+  std::promise<void> queued;
+  std::shared_future<void> gate = queued.get_future().share();
+  writer.submit([gate] {
+    gate.wait();
+    throw std::runtime_error("disk full");
+  });
   writer.submit([&] { ++ran; });
+  queued.set_value();
   try {
     writer.wait();
     ADD_FAILURE() << "wait() did not rethrow the job's exception";

@@ -4,7 +4,7 @@
 // once: one scatter into the Jacobian's rows per element instead of one per module. A scatter
 // finds the element's blocks among its rows' blocks and adds 24 strided rows of six values; a sum
 // here is 156 contiguous additions into a 1.25 kB slot that stays in the L1 cache. At 20 elements
-// this took 4 % off a J-lay time step's instructions.
+// this took 3 % off a J-lay time step's instructions.
 //
 // Everything else a module adds (nodal contributions, round-off, added mass) goes straight to the
 // assembler. Each element's sum is over the modules in their order and is added in element order,
