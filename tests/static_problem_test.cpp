@@ -7,7 +7,9 @@
 #include <random>
 
 #include "beam/corotational_beam.h"
+#include "buoyancy/buoyancy.h"
 #include "gravity/gravity.h"
+#include "hydrodynamics/hydrodynamics.h"
 #include "line_load/line_load.h"
 #include "seabed/seabed.h"
 #include "stages/static_problem.h"
@@ -82,6 +84,23 @@ struct PipeOnSeabed {
     modules.push_back(std::make_unique<CorotationalBeam>());
     modules.push_back(std::make_unique<Gravity>());
     modules.push_back(std::make_unique<Seabed>(seabed, model, environment));
+  }
+  // Adds the water's modules: buoyancy, and Morison's drag (normal and tangential, in a current)
+  // with added mass, whose per-thread scratch and per-node masses the two threads share.
+  void addWater() {
+    ModuleParameters buoyancy;
+    buoyancy.set("moments", true);
+    buoyancy.set("area_mismatch", true);
+    buoyancy.set("capped_ends", false);
+    buoyancy.set("model", std::string("pressure"));
+    modules.push_back(std::make_unique<Buoyancy>(buoyancy, model));
+    ModuleParameters morison;
+    morison.set("drag_coefficient", 1.0);
+    morison.set("added_mass_coefficient", 1.0);
+    morison.set("tangential_drag_coefficient", 0.5);
+    morison.set("current_speed", 0.8);
+    morison.set("current_direction", 30.0);
+    modules.push_back(std::make_unique<Hydrodynamics>(morison, model));
   }
   PipeOnSeabed(const PipeOnSeabed&) = delete;
   PipeOnSeabed& operator=(const PipeOnSeabed&) = delete;
@@ -177,8 +196,9 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
 class TwoThreads : public ::testing::TestWithParam<int> {};
 
 TEST_P(TwoThreads, EvaluateLikeOneAndReportAnUnusableIterate) {
-  const PipeOnSeabed scene(GetParam() == 4 ? std::vector<double>{3.0, 4.0, 2.0, 3.0}
-                                            : std::vector<double>(GetParam(), 0.3));
+  PipeOnSeabed scene(GetParam() == 4 ? std::vector<double>{3.0, 4.0, 2.0, 3.0}
+                                      : std::vector<double>(GetParam(), 0.3));
+  if (GetParam() > 4) scene.addWater();
   const Model& model = scene.model;
   const Environment& environment = scene.environment;
   const auto& modules = scene.modules;
