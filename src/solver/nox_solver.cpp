@@ -90,22 +90,22 @@ struct OwnedValues {
   const double* data;
   size_t size;
 };
-OwnedValues ownedValues(const NOX::Abstract::Vector& v) {
-  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
-  const auto& thyra = dynamic_cast<const NOX::Thyra::Vector&>(v).getThyraVector();
-  const auto& tpetra = dynamic_cast<const ThyraTpetraVector&>(thyra).getConstTpetraVector();
+OwnedValues valuesOf(const TVector& v) {
   // On a host node the view aliases the vector's own storage: its pointer outlives the view.
-  const auto view = tpetra->getLocalViewHost(Tpetra::Access::ReadOnly);
+  const auto view = v.getLocalViewHost(Tpetra::Access::ReadOnly);
   return {view.data(), view.extent(0)};
+}
+const TVector& tpetraOf(const NOX::Thyra::Vector& v) {
+  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
+  return *dynamic_cast<const ThyraTpetraVector&>(v.getThyraVector()).getConstTpetraVector();
+}
+OwnedValues ownedValues(const NOX::Abstract::Vector& v) {
+  return valuesOf(tpetraOf(dynamic_cast<const NOX::Thyra::Vector&>(v)));
 }
 double* ownedValues(NOX::Thyra::Vector& v) {
   using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
   auto& thyra = dynamic_cast<ThyraTpetraVector&>(v.getThyraVector());
   return thyra.getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite).data();
-}
-const TVector& tpetraOf(const NOX::Thyra::Vector& v) {
-  using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
-  return *dynamic_cast<const ThyraTpetraVector&>(v.getThyraVector()).getConstTpetraVector();
 }
 
 // sum_i (sum_k c_k v_k[i])^2 over n values, k in index order. The term count is a template argument
@@ -284,10 +284,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
   // The iterate with this rank's overlap (its own values, in place, on one rank).
   OwnedValues overlapIterate(const TVector& xOwned) const {
     if (!importer_.is_null()) xOverlap_->doImport(xOwned, *importer_, Tpetra::INSERT);
-    const TVector& x = importer_.is_null() ? xOwned : *xOverlap_;
-    // On a host node the view aliases the vector's own storage: its pointer outlives the view.
-    const auto view = x.getLocalViewHost(Tpetra::Access::ReadOnly);
-    return {view.data(), view.extent(0)};
+    return valuesOf(importer_.is_null() ? xOwned : *xOverlap_);
   }
   double* localValues(const Matrix& W) const {
     auto values = W.getLocalMatrixHost().values;

@@ -514,19 +514,21 @@ std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuratio
 std::string StaticProblem::missedPrescribed(const std::vector<double>& increment) const {
   // Newton's first full step meets these linear equations to round-off, ~1e-16 of the increment.
   constexpr double kRelative = 1e-8, kAbsolute = 1e-10;  // m or rad
+  std::string reason;
   for (const NodalConstraint& c : constraints_)
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < 6 && reason.empty(); ++i) {
       if (!c.prescribed[i]) continue;
       const double reached = increment[6 * c.node + i], wanted = c.increment[i];
       if (std::abs(reached - wanted) <= kRelative * std::abs(wanted) + kAbsolute) continue;
       std::ostringstream s;
       s << "node " << c.node << " DOF " << i << " moved " << reached << " of its prescribed "
         << wanted << " (" << (i < 3 ? "m" : "rad") << ")";
-      globalMax(1.0);  // collective, like the call below on the ranks that found nothing
-      return s.str();
+      reason = s.str();
     }
-  if (globalMax(0.0) > 0) return "a prescribed DOF on another rank missed its value";
-  return {};
+  // Every rank must take the same decision.
+  const bool missedSomewhere = globalMax(reason.empty() ? 0.0 : 1.0) > 0;
+  if (missedSomewhere && reason.empty()) reason = "a prescribed DOF on another rank missed its value";
+  return reason;
 }
 
 std::string StaticProblem::checkConverged(const Configuration& configuration) const {
