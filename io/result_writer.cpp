@@ -421,11 +421,14 @@ void StageWriter::finish() {
     writeFileAtomically(stage / "history.csv", text);
   }
 
-  // convergence.csv: always, it is the log of the solve.
+  // convergence.csv: always, it is the log of the solve. new_tangent and reused_tangent_update
+  // (blank when not computed) tell a modified-Newton solve's iterations apart (NewtonIteration).
   {
-    std::string out = "step,load_factor,converged,iteration,residual_norm,relative_update\n";
+    std::string out =
+        "step,load_factor,converged,iteration,residual_norm,relative_update,new_tangent,"
+        "reused_tangent_update\n";
     for (const StepRecord& record : steps_) {
-      auto row = [&](int iteration, double residual, const double* update) {
+      auto row = [&](int iteration, double residual, const NewtonIteration* it) {
         appendNumber(out, record.step);
         out += ',';
         appendNumber(out, record.loadFactor);
@@ -434,14 +437,19 @@ void StageWriter::finish() {
         out += ',';
         appendNumber(out, residual);
         out += ',';
-        if (update) appendNumber(out, *update);
+        if (it) {
+          appendNumber(out, it->relativeUpdate);
+          out += it->newTangent ? ",1," : ",0,";
+          if (std::isfinite(it->reusedTangentUpdate)) appendNumber(out, it->reusedTangentUpdate);
+        } else {
+          out += ",,";
+        }
         out += '\n';
       };
       row(0, record.report.initialResidualNorm, nullptr);
-      for (std::size_t i = 0; i < record.report.iterations.size(); ++i) {
-        const NewtonIteration& it = record.report.iterations[i];
-        row(static_cast<int>(i) + 1, it.residualNorm, &it.relativeUpdate);
-      }
+      for (std::size_t i = 0; i < record.report.iterations.size(); ++i)
+        row(static_cast<int>(i) + 1, record.report.iterations[i].residualNorm,
+            &record.report.iterations[i]);
     }
     writeFileAtomically(stage / "convergence.csv", out);
   }

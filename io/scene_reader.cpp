@@ -174,6 +174,12 @@ const std::vector<KeyDoc>& solverKeys() {
        "number "
        "of MPI ranks."},
       {"max_iterations", "integer >= 1, default 30", "Newton iterations allowed per load step."},
+      {"newton", "string, default \"full\", one of: full, modified",
+       "\"full\": a new tangent in every iteration (quadratic convergence). \"modified\": after "
+       "a step's first iteration the residual is evaluated alone and the last tangent is reused "
+       "while its steps contract to a tenth; the step also converges when the reused tangent's next "
+       "update meets relative_update_tolerance. Fewer tangents, each iteration cheaper; the "
+       "converged state meets the same tolerances."},
       {"relative_update_tolerance", "number, -, > 0, default 1e-8",
        "Convergence tolerance on the relative update |delta d| / |d|."},
       {"residual_tolerance", "number, N and N m, > 0, default 1e-6",
@@ -1239,6 +1245,10 @@ void Reader::readSolver(const Field& top, Scene& scene) {
     s.relativeUpdateTolerance = *v;
   if (std::optional<double> v = numberKey(solver, "residual_tolerance", false, kPositive))
     s.residualTolerance = *v;
+  Field newton = field(solver, "newton");
+  if (newton.present)
+    if (std::optional<std::string> v = string(newton))
+      if (checkChoice(newton, *v, {"full", "modified"})) s.modifiedNewton = *v == "modified";
   Field fallback = field(solver, "line_search_fallback");
   if (fallback.present)
     if (std::optional<bool> v = boolean(fallback)) s.lineSearchFallback = *v;

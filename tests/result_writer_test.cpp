@@ -153,6 +153,9 @@ StepRecord makeStep(int step, double loadFactor, bool converged, int iterations)
     NewtonIteration it;
     it.residualNorm = record.report.initialResidualNorm * std::pow(0.1, 2 * (i + 1)) / 3.0;
     it.relativeUpdate = std::pow(0.01, i + 1) / 7.0;
+    // A modified-Newton log: the second iteration reuses the tangent, the last has its check.
+    it.newTangent = i != 1;
+    if (i + 1 == iterations) it.reusedTangentUpdate = it.relativeUpdate / 9.0;
     record.report.iterations.push_back(it);
   }
   if (!converged) record.report.failure = "maximum iterations";
@@ -227,8 +230,9 @@ TEST(ResultWriter, CsvFilesRoundTripExactly) {
   }
 
   const Csv convergence = readCsv(stage / "convergence.csv");
-  const std::vector<std::string> convergenceHeader = {"step",      "load_factor",   "converged",
-                                                      "iteration", "residual_norm", "relative_update"};
+  const std::vector<std::string> convergenceHeader = {
+      "step",          "load_factor",     "converged",   "iteration",
+      "residual_norm", "relative_update", "new_tangent", "reused_tangent_update"};
   EXPECT_EQ(convergence.header, convergenceHeader);
   ASSERT_EQ(convergence.rows.size(), 4u + 3u + 5u);  // iteration 0 plus every iteration, per step
   std::size_t row = 0;
@@ -241,10 +245,16 @@ TEST(ResultWriter, CsvFilesRoundTripExactly) {
       if (i == 0) {
         EXPECT_EQ(convergence.number(row, "residual_norm"), step.report.initialResidualNorm);
         EXPECT_EQ(convergence.rows[row][convergence.column("relative_update")], "");
+        EXPECT_EQ(convergence.rows[row][convergence.column("new_tangent")], "");
       } else {
-        EXPECT_EQ(convergence.number(row, "residual_norm"), step.report.iterations[i - 1].residualNorm);
-        EXPECT_EQ(convergence.number(row, "relative_update"),
-                  step.report.iterations[i - 1].relativeUpdate);
+        const NewtonIteration& it = step.report.iterations[i - 1];
+        EXPECT_EQ(convergence.number(row, "residual_norm"), it.residualNorm);
+        EXPECT_EQ(convergence.number(row, "relative_update"), it.relativeUpdate);
+        EXPECT_EQ(convergence.number(row, "new_tangent"), it.newTangent ? 1 : 0);
+        if (std::isfinite(it.reusedTangentUpdate))
+          EXPECT_EQ(convergence.number(row, "reused_tangent_update"), it.reusedTangentUpdate);
+        else
+          EXPECT_EQ(convergence.rows[row][convergence.column("reused_tangent_update")], "");
       }
     }
   }

@@ -244,8 +244,10 @@ TEST(SceneReader, SolverAndOutputSettingsAreRead) {
   const std::string text =
       kBase + "solver:\n  linear_solver: " + linearSolverNames().back() +
       "\n  max_iterations: 12\n  relative_update_tolerance: 1e-10\n  residual_tolerance: 1e-3\n"
-      "  line_search_fallback: false\noutput:\n  csv: false\n";
+      "  line_search_fallback: false\n  newton: modified\noutput:\n  csv: false\n";
   const Scene scene = parseScene(text, "test.yaml");
+  EXPECT_TRUE(scene.solver.modifiedNewton);
+  EXPECT_FALSE(parseScene(kBase, "test.yaml").solver.modifiedNewton);  // full Newton by default
   EXPECT_EQ(scene.solver.linearSolver, linearSolverNames().back());
   EXPECT_EQ(scene.solver.maxIterations, 12);
   EXPECT_DOUBLE_EQ(scene.solver.relativeUpdateTolerance, 1e-10);
@@ -627,7 +629,7 @@ TEST(SceneReader, UnknownLinearSolverListsTheValidOnes) {
   for (const std::string& n : linearSolverNames()) names += (names.empty() ? "" : ", ") + n;
   const std::string text = kBase +
                            "solver:\n  linear_solver: mumps\n  max_iterations: 0\n"
-                           "  residual_tolerance: -1\n";
+                           "  residual_tolerance: -1\n  newton: quasi\n";
   const auto problems = problemsOf(text);
   EXPECT_TRUE(hasProblem(problems, at(text, "mumps") + ": solver.linear_solver: must be one of: " +
                                        names + " but is 'mumps'"));
@@ -636,6 +638,8 @@ TEST(SceneReader, UnknownLinearSolverListsTheValidOnes) {
                                ": solver.max_iterations: must be an integer >= 1 but is 0"));
   EXPECT_TRUE(hasProblem(problems, at(text, "residual_tolerance: -1", 20) +
                                        ": solver.residual_tolerance: must be > 0 but is -1"));
+  EXPECT_TRUE(hasProblem(problems, at(text, "quasi") +
+                                       ": solver.newton: must be one of: full, modified but is 'quasi'"));
 }
 
 TEST(SceneReader, ModuleBlocksAreValidatedAgainstTheirParameterSpecs) {
@@ -783,6 +787,7 @@ TEST(SceneReader, ReferenceDocumentsEveryKeyAndModule) {
                           "relative_update_tolerance",
                           "residual_tolerance",
                           "line_search_fallback",
+                          "newton",
                           "output",
                           "csv",
                           "vtk",

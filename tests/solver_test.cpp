@@ -204,6 +204,49 @@ TEST_P(EachLinearSolver, QuadraticConvergence) {
   EXPECT_GE(report.iterations.size(), 5u);
 }
 
+// Modified Newton (NewtonSettings::modifiedNewton) on a strongly nonlinear problem: new tangents
+// while the reused one's steps do not contract (far from the solution), reused ones near it, and
+// convergence, on the last step or on the reused tangent's next one, to the reference within the
+// tolerance. That next step estimates the iterate's error: with contraction theta <= 0.1 the error
+// is at most |step| / (1 - theta), so 1.2 times the tolerance bounds it (relative to |x|, ~1).
+TEST_P(EachLinearSolver, ModifiedNewtonMeetsTheToleranceWithFewerTangents) {
+  const int nodes = 21;
+  const double tolerance = 1e-10;
+  auto solve = [&](bool modified, SolveReport& report) {
+    ChainProblem problem(nodes, 0, 1);
+    problem.setLoadScale(30.0);
+    NewtonSettings settings = tightSettings(GetParam());
+    settings.relativeUpdateTolerance = tolerance;
+    settings.modifiedNewton = modified;
+    NewtonSolver solver(problem, settings);
+    std::vector<double> x(6 * nodes, 0.0);
+    report = solver.solve(x);
+    return x;
+  };
+  SolveReport full, modified;
+  const std::vector<double> xFull = solve(false, full), x = solve(true, modified);
+  ASSERT_TRUE(full.converged) << full.failure;
+  ASSERT_TRUE(modified.converged) << modified.failure;
+  ChainProblem reference(nodes, 0, 1);
+  reference.setLoadScale(30.0);
+  const std::vector<double> expected = testing::denseNewton(reference, std::vector<double>(6 * nodes, 0.0));
+  double norm = 0;
+  for (double v : expected) norm += v * v;
+  ASSERT_GT(norm, 1.0);  // |x| >= 1: the relative tolerance bounds the absolute error too
+  EXPECT_LT(relativeDifference(x, expected), 1.2 * tolerance);
+
+  int newTangents = 0, reused = 0;
+  for (const NewtonIteration& it : full.iterations) EXPECT_TRUE(it.newTangent);
+  for (const NewtonIteration& it : modified.iterations) (it.newTangent ? newTangents : reused) += 1;
+  EXPECT_GE(newTangents, 2) << "far from the solution the reused tangent's steps do not contract";
+  EXPECT_GE(reused, 1);
+  EXPECT_LT(newTangents, static_cast<int>(full.iterations.size()));
+  const NewtonIteration& last = modified.iterations.back();
+  EXPECT_TRUE(last.relativeUpdate <= tolerance || last.reusedTangentUpdate <= tolerance)
+      << last.relativeUpdate << ", " << last.reusedTangentUpdate;
+  EXPECT_TRUE(std::isfinite(last.reusedTangentUpdate));  // checked at every iterate after the first
+}
+
 INSTANTIATE_TEST_SUITE_P(SolverLayer, EachLinearSolver,
                          ::testing::Values("banded", "klu2", "gmres", "default"));
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What accuracy costs in wall time in the paper's dynamic J-lay (inputs/paper/jlay_dynamic_8_5.yaml).
 
-    python3 tools/dynamic_error_study.py [--pipelay build/pipelay] [--studies time_step tolerance mesh effects]
+    python3 tools/dynamic_error_study.py [--pipelay build/pipelay] [--studies time_step tolerance newton mesh effects]
                                          [--duration 180] [--plot error_vs_time.png]
 
 Each study runs variants of the scene (text substitutions on its YAML), each as
@@ -14,6 +14,8 @@ reference run of the same study:
   - tolerance: the Newton tolerances (solver: relative_update_tolerance, residual_tolerance; the
     scene's, else pipelay's defaults 1e-8 and 1e-6) 100 times looser, as they are, 100 times
     tighter; reference the tightest.
+  - newton: full and modified Newton (solver: newton) at the scene's tolerances; reference full
+    Newton with both tolerances 100 times tighter.
   - mesh: 10, 20 (the scene's), 40, 80 elements; reference 160. The seabed's penalty is per node,
     so it is scaled by 20 / elements (the same seabed per metre, as in
     tools/benchmarks/dynamic_lay_benchmark.py), and the history's nodes become the one node that
@@ -48,7 +50,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "inputs", "paper", "jlay_dynamic_8_5.yaml")
-STUDIES = ["time_step", "tolerance", "mesh", "effects"]
+STUDIES = ["time_step", "tolerance", "newton", "mesh", "effects"]
 DEFAULT_TOLERANCES = {"relative_update_tolerance": 1e-8, "residual_tolerance": 1e-6}  # pipelay --help
 TIME_STEPS = [0.4, 0.2, 0.1, 0.05, 0.025]
 REFERENCE_TIME_STEP = 0.0125
@@ -99,19 +101,26 @@ def set_module_key(text, module, key, value):
     return text[:line.start()] + "  %s: {%s}" % (module, ", ".join(items)) + text[line.end():]
 
 
-def set_tolerances(text, relative, residual):
-    """Sets the Newton tolerances in the scene's `solver:` block, adding the block when it has none."""
-    keys = {"relative_update_tolerance": relative, "residual_tolerance": residual}
+def set_solver_key(text, key, value):
+    """Sets key: value in the scene's `solver:` block (one key per line), adding the block when it has none."""
     if not re.search(r"^solver:", text, re.M):
-        block = "solver:\n" + "".join("  %s: %g\n" % kv for kv in keys.items())
-        return re.sub(r"^stages:", lambda m: block + m.group(0), text, count=1, flags=re.M)
-    for key, value in keys.items():
-        if re.search(r"^  %s:" % key, text, re.M):
-            text = re.sub(r"^  %s: .*$" % key, "  %s: %g" % (key, value), text, count=1, flags=re.M)
-        else:
-            text = re.sub(r"^solver:.*$", lambda m: m.group(0) + "\n  %s: %g" % (key, value), text,
-                          count=1, flags=re.M)
-    return text
+        return re.sub(r"^stages:", lambda m: "solver:\n  %s: %s\n" % (key, value) + m.group(0), text,
+                      count=1, flags=re.M)
+    if re.search(r"^  %s:" % key, text, re.M):
+        return re.sub(r"^  %s: .*$" % key, "  %s: %s" % (key, value), text, count=1, flags=re.M)
+    return re.sub(r"^solver:.*$", lambda m: m.group(0) + "\n  %s: %s" % (key, value), text, count=1,
+                  flags=re.M)
+
+
+def set_tolerances(text, relative, residual):
+    """Sets the Newton tolerances in the scene's `solver:` block."""
+    text = set_solver_key(text, "relative_update_tolerance", "%g" % relative)
+    return set_solver_key(text, "residual_tolerance", "%g" % residual)
+
+
+def newton(text):
+    given = re.search(r"^  newton: (\w+)", text, re.M)
+    return given.group(1) if given else "full"
 
 
 def tolerances(text):
@@ -143,6 +152,12 @@ def study(name, base):
         variants = [("rel %g, res %g%s" % (relative * f, residual * f, " (scene)" if f == 1 else ""),
                      set_tolerances(base, relative * f, residual * f)) for f in (100, 1, 0.01)]
         return variants[:-1], variants[-1], dt
+    if name == "newton":
+        relative, residual = tolerances(base)
+        variants = [("newton: %s%s" % (kind, " (scene)" if kind == newton(base) else ""),
+                     set_solver_key(base, "newton", kind)) for kind in ("full", "modified")]
+        reference = set_tolerances(set_solver_key(base, "newton", "full"), relative * 0.01, residual * 0.01)
+        return variants, ("newton: full, tolerances / 100", reference), dt
     if name == "mesh":
         return ([("%d elements%s" % (n, " (scene)" if n == elements(base) else ""), mesh(base, n)) for n in MESHES],
                 ("%d elements" % REFERENCE_MESH, mesh(base, REFERENCE_MESH)), dt)

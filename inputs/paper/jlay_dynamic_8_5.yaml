@@ -59,6 +59,12 @@ modules:
   waves: {type: pierson_moskowitz, hs: 3.0, tz: 7.0, direction: 110, components: 100, seed: 2019, ramp: 20}
   vessel: {reference: [0, 0, 10], heading: 0, length: 140, beam: 30, draught: 8, kg: 10}
   hydrodynamics: {drag_coefficient: 1.0, added_mass_coefficient: 1.0}
+solver:
+  # Modified Newton: a time step's first iteration evaluates the tangent; later ones reuse it while
+  # its steps contract, and a step converges when the reused tangent's next update meets the
+  # tolerance (README, "Newton"). 0.6 tangents per step fewer than full Newton; the histories differ
+  # from full Newton's by less than the tolerance's own effect (tools/dynamic_error_study.py).
+  newton: modified
 stages:
   - name: settle
     load_steps: 1

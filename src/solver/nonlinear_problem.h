@@ -3,6 +3,7 @@
 // the stage drivers implement it. Keeping Trilinos out of this header keeps it out of physics.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ class NonlinearProblem {
 struct NewtonIteration {
   double residualNorm = 0;      // |R| (2-norm) after the iteration
   double relativeUpdate = 0;    // the paper's epsilon = |delta d| / |d|
+  // Modified Newton (NewtonSettings::modifiedNewton): whether the iteration's step solved with a
+  // tangent evaluated at its start (false: with the last factored one, reused), and epsilon of
+  // the step the reused tangent gives from the iteration's result, NaN when not computed (a
+  // modified solve that ends there converged on it, see NewtonSettings).
+  bool newTangent = true;
+  double reusedTangentUpdate = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SolveReport {
@@ -90,6 +97,13 @@ struct NewtonSettings {
   double residualTolerance = 1e-6;
   std::string linearSolver = "default";   // "default", "banded", "klu2", "gmres"
   bool lineSearchFallback = true;         // retry a failed full-Newton solve with backtracking
+  // Modified Newton: after a solve's first iteration the residual is evaluated alone, and the last
+  // factored tangent solves for the next step. That step is taken while it contracts (at most a
+  // tenth of the step before it), else a new tangent is evaluated and factored there. The solve
+  // converges as in full Newton, or when the reused tangent's step from the current iterate meets
+  // the relative-update tolerance and |R| its limit: it estimates the error of that iterate as
+  // Newton's next step would, without the tangent that step needs.
+  bool modifiedNewton = false;
 };
 
 }  // namespace pipelay

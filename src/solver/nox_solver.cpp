@@ -213,11 +213,13 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     jacobianAtCachedX_ = false;
     residualOnlyNext_ = false;
   }
-  // The next residual evaluation is probably the solve's last (the step about to be taken already
-  // meets the update tolerance): a fused evaluation then skips the Jacobian, which a converged
-  // solve never uses. Should it not converge, NOX's Jacobian request evaluates again.
-  void expectLastEvaluation() { residualOnlyNext_ = fused_; }
+  // The next residual evaluation needs no Jacobian: it is probably the solve's last (the step about
+  // to be taken already meets the update tolerance), or modified Newton reuses the factored one.
+  // A fused evaluation then skips it; should NOX ask for it after all, it evaluates again.
+  void residualOnlyNext() { residualOnlyNext_ = fused_; }
   void invalidateCache() { jacobianAtCachedX_ = false; }
+  // How many times W's values were written: factors of W stay valid while this count stays.
+  long jacobianWrites() const { return jacobianWrites_; }
   double evaluateSeconds() const { return evaluateSeconds_; }
   void resetTimers() { evaluateSeconds_ = 0; }
 
@@ -241,6 +243,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     auto f = Converter::getTpetraVector(fOut);
     double* fValues = f->getLocalViewHost(Tpetra::Access::OverwriteAll).data();
     if (W != nullptr) {  // both
+      ++jacobianWrites_;
       const bool ok = timedEvaluate(overlapIterate(x).data, fValues, localValues(*W));
       jacobianAtCachedX_ = false;
       if (!ok) throw EvaluateFailed();
@@ -257,6 +260,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
     const auto [x, nx] = overlapIterate(xOwned);
     if (fused_ && !residualOnlyNext_) {  // residual, and the Jacobian here for the coming request
       jacobianAtCachedX_ = false;
+      ++jacobianWrites_;
       const bool ok = timedEvaluate(x, f, localValues(*W_));
       if (!ok) throw EvaluateFailed();
       cachedX_.assign(x, x + nx);
@@ -275,6 +279,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
         std::memcmp(cachedX_.data(), x, nx * sizeof(double)) == 0) {
       return;  // values were written by the residual evaluation at this very iterate
     }
+    ++jacobianWrites_;
     const bool ok = timedEvaluate(x, residualScratch_.data(), localValues(*W));
     jacobianAtCachedX_ = false;
     if (!ok) throw EvaluateFailed();
@@ -321,6 +326,7 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
   mutable bool jacobianAtCachedX_ = false;
   bool fused_ = false;
   mutable bool residualOnlyNext_ = false;
+  mutable long jacobianWrites_ = 0;
   size_t nValues_ = 0;
   mutable double evaluateSeconds_ = 0;
   mutable double forceScale_ = 1.0;
@@ -334,8 +340,17 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
 // NOX group that times the linear solves (setup = numeric factorisation/preconditioner + solve),
 // and tells the model when the Newton step it computed will meet the relative-update tolerance:
 // the paper's epsilon of the coming iterate, |dx| / |d0 + x + dx|, is known before the step.
+// In modified Newton (NewtonSettings::modifiedNewton) it also keeps track of the factored tangent:
+// while nothing has written W since its factorisation, a residual is evaluated alone and the
+// factors give the step from it (the reused tangent's step), which the next iteration takes when it
+// contracts; otherwise NOX's Jacobian request evaluates a new tangent, which is factored as usual.
 class TimedGroup : public NOX::Thyra::Group {
  public:
+  // A reused tangent's step is taken when it is at most this share of the step before it: each
+  // such step then gains a digit for the price of a residual, where a new tangent costs about two
+  // residuals and its factorisation (and squares the error).
+  static constexpr double kMaxContraction = 0.1;
+
   TimedGroup(const NOX::Thyra::Vector& x0, const RCP<ProblemModel>& model,
              const RCP<const Thyra::LinearOpWithSolveFactoryBase<double>>& lowsFactory,
              double* seconds, double updateTolerance, RCP<const NOX::Abstract::Vector> start)
@@ -346,17 +361,43 @@ class TimedGroup : public NOX::Thyra::Group {
                           RCP<const Thyra::VectorBase<double>>(), RCP<Thyra::VectorBase<double>>(),
                           false, false, false),
         problemModel_(model), seconds_(seconds), updateTolerance_(updateTolerance),
-        start_(std::move(start)) {}
+        start_(std::move(start)),
+        reusedStep_(Teuchos::rcp_dynamic_cast<NOX::Thyra::Vector>(x0.clone(NOX::ShapeCopy))) {}
+
+  // Modified Newton or not for the solve to come, which starts with a new tangent either way.
+  void startSolve(bool modified) {
+    modified_ = modified;
+    factored_ = false;
+    lastStepNorm_ = std::numeric_limits<double>::infinity();
+    reusedStepHere_ = takeReusedStep_ = false;
+  }
+  // At the current iterate (after computeF): epsilon of the reused tangent's step from it, NaN
+  // when there is none.
+  double reusedTangentUpdate() const {
+    return reusedStepHere_ ? reusedEpsilon_ : std::numeric_limits<double>::quiet_NaN();
+  }
+  // Whether the step into the current iterate solved with a tangent evaluated for it.
+  bool lastStepNewTangent() const { return lastStepNewTangent_; }
+
   NOX::Abstract::Group::ReturnType computeNewton(Teuchos::ParameterList& p) override {
+    if (takeReusedStep_) {  // the step computeF found, taken as the Newton direction
+      const OwnedValues step = ownedValues(static_cast<const NOX::Abstract::Vector&>(*reusedStep_));
+      std::copy(step.data, step.data + step.size, ownedValues(*newton_vec_));
+      is_valid_newton_dir_ = true;
+      lastStepNorm_ = reusedNorm_;
+      lastStepNewTangent_ = false;
+      return NOX::Abstract::Group::Ok;
+    }
     const auto start = Clock::now();
     auto status = NOX::Thyra::Group::computeNewton(p);
     *seconds_ += secondsSince(start);
     if (status == NOX::Abstract::Group::Ok) {
+      factored_ = true;
+      factoredAt_ = problemModel_->jacobianWrites();
+      lastStepNewTangent_ = true;
       const NOX::Abstract::Vector& dx = getNewton();
-      const double step = combinationNorm({{1.0, &dx}});
-      const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
-      const double epsilon = total > 1e-30 ? step / total : step;
-      if (epsilon <= updateTolerance_) problemModel_->expectLastEvaluation();
+      lastStepNorm_ = combinationNorm({{1.0, &dx}});
+      if (relativeUpdate(lastStepNorm_, dx) <= updateTolerance_) problemModel_->residualOnlyNext();
     }
     return status;
   }
@@ -368,6 +409,7 @@ class TimedGroup : public NOX::Thyra::Group {
   // here) also updates its scaled solution: NOX's own computeX then.
   void computeX(const NOX::Abstract::Group& grp, const NOX::Abstract::Vector& d,
                 double step) override {
+    reusedStepHere_ = takeReusedStep_ = false;
     if (!right_weight_vec_.is_null()) return NOX::Thyra::Group::computeX(grp, d, step);
     resetIsValidFlags();
     const OwnedValues base = ownedValues(grp.getX());
@@ -392,14 +434,18 @@ class TimedGroup : public NOX::Thyra::Group {
   NOX::Abstract::Group::ReturnType computeF() override {
     if (isF()) return NOX::Abstract::Group::Ok;
     normFKnown_ = false;
+    const bool reuse = modified_ && factored_ && problemModel_->jacobianWrites() == factoredAt_;
+    if (reuse) problemModel_->residualOnlyNext();
     problemModel_->evaluateResidual(tpetraOf(*x_vec_), ownedValues(*f_vec_));
     is_valid_f_ = true;
+    if (reuse) computeReusedStep();
     return NOX::Abstract::Group::Ok;
   }
   NOX::Abstract::Group::ReturnType computeJacobian() override {
     if (isJacobian()) return NOX::Abstract::Group::Ok;
     shared_jacobian_->getObject(this);  // this group's Jacobian from now on
-    problemModel_->evaluateJacobian(tpetraOf(*x_vec_));
+    // Taking the reused tangent's step: W keeps its values, the factors theirs.
+    if (!takeReusedStep_) problemModel_->evaluateJacobian(tpetraOf(*x_vec_));
     is_valid_jacobian_ = true;
     return NOX::Abstract::Group::Ok;
   }
@@ -409,12 +455,47 @@ class TimedGroup : public NOX::Thyra::Group {
   }
 
  private:
+  // epsilon = |dx| / |d0 + x + dx| of a step dx from the current iterate (|dx| = dxNorm).
+  double relativeUpdate(double dxNorm, const NOX::Abstract::Vector& dx) const {
+    const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
+    return total > 1e-30 ? dxNorm / total : dxNorm;
+  }
+  // The reused tangent's step -J_f^{-1} F at the current iterate, its epsilon, and whether the
+  // next iteration takes it. The factors are those of W's values (nothing wrote W since), so the
+  // linear solver's own solve applies them.
+  void computeReusedStep() {
+    const size_t n = ownedValues(static_cast<const NOX::Abstract::Vector&>(*reusedStep_)).size;
+    double* step = ownedValues(*reusedStep_);
+    // An iterative solver starts from X: from zero, as NOX's own Newton solves do (from the last
+    // step, a run would depend on its history, and a restart would not repeat it).
+    std::fill(step, step + n, 0.0);
+    const auto start = Clock::now();
+    ::Thyra::solve<double>(*shared_jacobian_->getObject(), ::Thyra::NOTRANS,
+                           f_vec_->getThyraVector(), reusedStep_->getThyraRCPVector().ptr());
+    *seconds_ += secondsSince(start);
+    for (size_t i = 0; i < n; ++i) step[i] = -step[i];
+    reusedNorm_ = combinationNorm({{1.0, reusedStep_.get()}});
+    reusedEpsilon_ = relativeUpdate(reusedNorm_, *reusedStep_);
+    reusedStepHere_ = true;
+    takeReusedStep_ = std::isfinite(reusedNorm_) && reusedNorm_ <= kMaxContraction * lastStepNorm_;
+  }
+
   RCP<ProblemModel> problemModel_;
   double* seconds_;
   double updateTolerance_;
   RCP<const NOX::Abstract::Vector> start_;
   mutable double normF_ = 0;
   mutable bool normFKnown_ = false;
+  // Modified Newton's state: whether the linear solver holds factors of W's values (W written
+  // factoredAt_ times then), the last step's norm and kind, and the reused tangent's step at the
+  // current iterate.
+  bool modified_ = false, factored_ = false;
+  long factoredAt_ = 0;
+  double lastStepNorm_ = 0;
+  bool lastStepNewTangent_ = true;
+  RCP<NOX::Thyra::Vector> reusedStep_;
+  double reusedNorm_ = 0, reusedEpsilon_ = 0;
+  bool reusedStepHere_ = false, takeReusedStep_ = false;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -484,6 +565,34 @@ class ScaledResidualTest : public NOX::StatusTest::Generic {
   NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
 };
 
+// Modified Newton's convergence (NewtonSettings::modifiedNewton): the reused tangent's step from
+// the current iterate meets the relative-update tolerance, and |F| its limit.
+class ReusedTangentTest : public NOX::StatusTest::Generic {
+ public:
+  ReusedTangentTest(double tolerance, double residualTolerance, const ProblemModel& model)
+      : tolerance_(tolerance), residualTolerance_(residualTolerance), model_(model) {}
+  NOX::StatusTest::StatusType checkStatus(const NOX::Solver::Generic& solver,
+                                          NOX::StatusTest::CheckType) override {
+    const auto& group = dynamic_cast<const TimedGroup&>(solver.getSolutionGroup());
+    const double epsilon = group.reusedTangentUpdate();  // NaN when there is no such step
+    const bool residual = group.getNormF() <= model_.residualLimit(residualTolerance_);
+    status_ = epsilon <= tolerance_ && residual ? NOX::StatusTest::Converged
+                  : NOX::StatusTest::Unconverged;
+    return status_;
+  }
+  NOX::StatusTest::StatusType getStatus() const override { return status_; }
+  std::ostream& print(std::ostream& os, int indent) const override {
+    for (int i = 0; i < indent; ++i) os << ' ';
+    os << status_ << "Reused tangent's relative update < " << tolerance_ << " and |F| converged\n";
+    return os;
+  }
+
+ private:
+  double tolerance_, residualTolerance_;
+  const ProblemModel& model_;
+  NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
+};
+
 // Fails when |F| exceeds factor * |F_0| (|F_0| recorded at iteration 0 of each solve).
 class RelativeDivergenceTest : public NOX::StatusTest::Generic {
  public:
@@ -532,6 +641,9 @@ class IterationRecorder : public NOX::StatusTest::Generic {
         NewtonIteration it;
         it.residualNorm = f;
         it.relativeUpdate = update_->epsilon();
+        const auto& group = dynamic_cast<const TimedGroup&>(solver.getSolutionGroup());
+        it.newTangent = group.lastStepNewTangent();
+        it.reusedTangentUpdate = group.reusedTangentUpdate();
         report_->iterations.push_back(it);
       }
     }
@@ -665,9 +777,14 @@ struct NewtonSolver::Impl {
                                settings.relativeUpdateTolerance, start));
     updateTest = rcp(new RelativeUpdateTest(settings.relativeUpdateTolerance, start));
     normFTest = rcp(new ScaledResidualTest(settings.residualTolerance, *model));
-    auto converged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND));
-    converged->addStatusTest(updateTest);
-    converged->addStatusTest(normFTest);
+    auto newtonConverged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND));
+    newtonConverged->addStatusTest(updateTest);
+    newtonConverged->addStatusTest(normFTest);
+    // Either the last step met the tolerances, or (modified Newton) the reused tangent's next one.
+    auto converged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR));
+    converged->addStatusTest(newtonConverged);
+    converged->addStatusTest(rcp(new ReusedTangentTest(settings.relativeUpdateTolerance,
+                                                       settings.residualTolerance, *model)));
     finiteTest = rcp(new NOX::StatusTest::FiniteValue);
     maxItersTest = rcp(new NOX::StatusTest::MaxIters(settings.maxIterations));
     divergenceTest = rcp(new RelativeDivergenceTest(1e12));
@@ -718,6 +835,7 @@ struct NewtonSolver::Impl {
                   bool fused) {
     report.iterations.clear();
     model->setFused(fused);
+    group->startSolve(fused && settings.modifiedNewton);
     copyIn(x);
     recorder->attach(&report);
     std::string failure;

@@ -27,6 +27,9 @@ constexpr double kMinLoadStep = 1e-9, kMinTimeStep = 1e-6;
 std::string describe(const SolveReport& r) {
   std::ostringstream s;
   s << (r.converged ? "converged" : "FAILED") << " in " << r.iterations.size() << " iterations";
+  const auto tangents = std::count_if(r.iterations.begin(), r.iterations.end(),
+                                      [](const NewtonIteration& it) { return it.newTangent; });
+  if (tangents < static_cast<long>(r.iterations.size())) s << " (" << tangents << " new tangents)";
   if (!r.iterations.empty())
     s << ", |R| = " << r.iterations.back().residualNorm
       << ", eps = " << r.iterations.back().relativeUpdate;

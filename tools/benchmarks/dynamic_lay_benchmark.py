@@ -60,10 +60,11 @@ def variant(text, elements, duration):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pipelay", default=os.path.join(ROOT, "build", "pipelay"))
+    parser.add_argument("--scene", default=SCENE, help="a variant of the J-lay scene (default: the paper's)")
     parser.add_argument("--elements", type=int, nargs="+", default=[20, 200, 2000])
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
     args = parser.parse_args()
-    base = open(SCENE).read()
+    base = open(args.scene).read()
     dt = float(re.search(r"time_step: ([0-9.]+)", base).group(1))
     with tempfile.TemporaryDirectory() as work:
         for n in args.elements:
