@@ -1,12 +1,11 @@
 #include "solver/banded_solver.h"
+#include "solver/cast_to.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
-#include <typeinfo>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -45,17 +44,6 @@ std::vector<int> columnToRow(const CrsMatrix& matrix) {
     rowOf[c] = local;
   }
   return rowOf;
-}
-
-// dynamic_cast<T*>(object), cheaply when the object is exactly a T: a cast down Thyra's deep
-// hierarchy of virtual bases costs ~450 instructions (as much as a third of a 20-element block
-// solve), typeid and the most-derived address (offset-to-top in the vtable) a few.
-template <class T, class Base>
-T* castTo(Base* object) {
-  using Void = std::conditional_t<std::is_const<Base>::value, const void, void>;
-  if (object != nullptr && typeid(*object) == typeid(T))
-    return static_cast<T*>(dynamic_cast<Void*>(object));
-  return dynamic_cast<T*>(object);
 }
 
 const CrsMatrix& crsMatrixOf(const Thyra::LinearOpBase<double>& op) {

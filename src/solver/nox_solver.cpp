@@ -56,6 +56,7 @@
 
 #include "plugins/plugin_library.h"
 #include "solver/banded_solver.h"
+#include "solver/cast_to.h"
 #include "solver/jacobian_structure.h"
 #include "solver/optional/optional_solvers.h"
 
@@ -84,8 +85,9 @@ double secondsSince(Clock::time_point start) {
 }
 
 // The owned values of a NOX vector over Tpetra, read in place (valid while the vector lives). One
-// dynamic_cast per level: Thyra's generic Tpetra extraction tries several types in turn and costs
-// five times as much, which the few norms per Newton iteration used to pay many times over.
+// cast per level, by type identity (castTo): Thyra's generic Tpetra extraction tries several types
+// in turn and costs five times as much as dynamic casts, which cost ten times as much again; the
+// few norms and copies per Newton iteration used to pay them many times over.
 struct OwnedValues {
   const double* data;
   size_t size;
@@ -97,14 +99,14 @@ OwnedValues valuesOf(const TVector& v) {
 }
 const TVector& tpetraOf(const NOX::Thyra::Vector& v) {
   using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
-  return *dynamic_cast<const ThyraTpetraVector&>(v.getThyraVector()).getConstTpetraVector();
+  return *solver_detail::castTo<const ThyraTpetraVector>(v.getThyraVector()).getConstTpetraVector();
 }
 OwnedValues ownedValues(const NOX::Abstract::Vector& v) {
-  return valuesOf(tpetraOf(dynamic_cast<const NOX::Thyra::Vector&>(v)));
+  return valuesOf(tpetraOf(solver_detail::castTo<const NOX::Thyra::Vector>(v)));
 }
 double* ownedValues(NOX::Thyra::Vector& v) {
   using ThyraTpetraVector = Thyra::TpetraVector<double, LO, GO, NodeType>;
-  auto& thyra = dynamic_cast<ThyraTpetraVector&>(v.getThyraVector());
+  auto& thyra = solver_detail::castTo<ThyraTpetraVector>(v.getThyraVector());
   return thyra.getTpetraVector()->getLocalViewHost(Tpetra::Access::ReadWrite).data();
 }
 
@@ -449,12 +451,60 @@ class TimedGroup : public NOX::Thyra::Group {
     is_valid_jacobian_ = true;
     return NOX::Abstract::Group::Ok;
   }
+  // NOX keeps the previous iterate's group (the relative-update test reads its x) as a clone,
+  // assigned from the current one in every iteration. As a TimedGroup too, the assignment copies
+  // x, F and the Newton direction in place, as computeX does (NOX's Thyra copies cost ~10k
+  // instructions each, 5 % of a J-lay time step), with NOX::Thyra::Group::operator='s semantics
+  // otherwise: flags, shared objects and the Jacobian's ownership. With scaling vectors (none
+  // here): NOX's own assignment.
+  TimedGroup(const TimedGroup& source, NOX::CopyType type)
+      : NOX::Thyra::Group(source, type), problemModel_(source.problemModel_),
+        seconds_(source.seconds_), updateTolerance_(source.updateTolerance_), start_(source.start_),
+        reusedStep_(Teuchos::rcp_dynamic_cast<NOX::Thyra::Vector>(
+            source.reusedStep_->clone(NOX::ShapeCopy))) {}
+  RCP<NOX::Abstract::Group> clone(NOX::CopyType type) const override {
+    return rcp(new TimedGroup(*this, type));
+  }
   NOX::Abstract::Group& operator=(const NOX::Abstract::Group& source) override {
     normFKnown_ = false;
-    return NOX::Thyra::Group::operator=(source);
+    const auto* timed = solver_detail::castTo<const TimedGroup>(&source);
+    if (timed == nullptr || !right_weight_vec_.is_null() || !timed->right_weight_vec_.is_null())
+      return NOX::Thyra::Group::operator=(source);
+    const TimedGroup& g = *timed;
+    copyValues(*g.x_vec_, *x_vec_);
+    is_valid_f_ = g.is_valid_f_;
+    is_valid_jacobian_ = g.is_valid_jacobian_;
+    is_valid_newton_dir_ = g.is_valid_newton_dir_;
+    is_valid_gradient_dir_ = g.is_valid_gradient_dir_;
+    is_valid_lows_ = g.is_valid_lows_;
+    if (isF()) {
+      copyValues(*g.f_vec_, *f_vec_);
+      normF_ = g.normF_;
+      normFKnown_ = g.normFKnown_;
+    }
+    shared_jacobian_ = g.shared_jacobian_;
+    lows_factory_ = g.lows_factory_;
+    lop_ = g.lop_;
+    losb_ = g.losb_;
+    prec_factory_ = g.prec_factory_;
+    prec_ = g.prec_;
+    if (isNewton()) copyValues(*g.newton_vec_, *newton_vec_);
+    if (isGradient()) *gradient_vec_ = *g.gradient_vec_;
+    if (!g.weight_vec_.is_null()) weight_vec_ = g.weight_vec_;
+    if (isJacobian()) shared_jacobian_->getObject(this);  // the ownership moves with a valid one
+    rightScalingFirst_ = g.rightScalingFirst_;
+    updatePreconditioner_ = g.updatePreconditioner_;
+    last_linear_solve_status_ = g.last_linear_solve_status_;
+    last_linear_solve_num_iters_ = g.last_linear_solve_num_iters_;
+    last_linear_solve_achieved_tol_ = g.last_linear_solve_achieved_tol_;
+    return *this;
   }
 
  private:
+  static void copyValues(const NOX::Thyra::Vector& from, NOX::Thyra::Vector& to) {
+    const OwnedValues source = ownedValues(static_cast<const NOX::Abstract::Vector&>(from));
+    std::copy(source.data, source.data + source.size, ownedValues(to));
+  }
   // epsilon = |dx| / |d0 + x + dx| of a step dx from the current iterate (|dx| = dxNorm).
   double relativeUpdate(double dxNorm, const NOX::Abstract::Vector& dx) const {
     const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
@@ -573,7 +623,7 @@ class ReusedTangentTest : public NOX::StatusTest::Generic {
       : tolerance_(tolerance), residualTolerance_(residualTolerance), model_(model) {}
   NOX::StatusTest::StatusType checkStatus(const NOX::Solver::Generic& solver,
                                           NOX::StatusTest::CheckType) override {
-    const auto& group = dynamic_cast<const TimedGroup&>(solver.getSolutionGroup());
+    const auto& group = solver_detail::castTo<const TimedGroup>(solver.getSolutionGroup());
     const double epsilon = group.reusedTangentUpdate();  // NaN when there is no such step
     const bool residual = group.getNormF() <= model_.residualLimit(residualTolerance_);
     status_ = epsilon <= tolerance_ && residual ? NOX::StatusTest::Converged
@@ -641,7 +691,7 @@ class IterationRecorder : public NOX::StatusTest::Generic {
         NewtonIteration it;
         it.residualNorm = f;
         it.relativeUpdate = update_->epsilon();
-        const auto& group = dynamic_cast<const TimedGroup&>(solver.getSolutionGroup());
+        const auto& group = solver_detail::castTo<const TimedGroup>(solver.getSolutionGroup());
         it.newTangent = group.lastStepNewTangent();
         it.reusedTangentUpdate = group.reusedTangentUpdate();
         report_->iterations.push_back(it);
