@@ -150,6 +150,10 @@ double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstra
   return std::sqrt(globalSum(sum));
 }
 
+// The linear solves' tolerance (iterative solvers), relative to the right-hand side's norm: NOX's
+// Newton steps and modified Newton's reused-tangent steps alike.
+constexpr double kLinearTolerance = 1e-10;
+
 // problem.evaluate returned false: unwinds NOX back to NewtonSolver::solve.
 struct EvaluateFailed : std::runtime_error {
   EvaluateFailed() : std::runtime_error("problem.evaluate returned false") {}
@@ -519,9 +523,14 @@ class TimedGroup : public NOX::Thyra::Group {
     // An iterative solver starts from X: from zero, as NOX's own Newton solves do (from the last
     // step, a run would depend on its history, and a restart would not repeat it).
     std::fill(step, step + n, 0.0);
+    ::Thyra::SolveCriteria<double> criteria;  // as NOX's own Newton solves ask
+    criteria.requestedTol = kLinearTolerance;
+    criteria.solveMeasureType = ::Thyra::SolveMeasureType(::Thyra::SOLVE_MEASURE_NORM_RESIDUAL,
+                                                          ::Thyra::SOLVE_MEASURE_NORM_INIT_RESIDUAL);
     const auto start = Clock::now();
     ::Thyra::solve<double>(*shared_jacobian_->getObject(), ::Thyra::NOTRANS,
-                           f_vec_->getThyraVector(), reusedStep_->getThyraRCPVector().ptr());
+                           f_vec_->getThyraVector(), reusedStep_->getThyraRCPVector().ptr(),
+                           Teuchos::constPtr(criteria));
     *seconds_ += secondsSince(start);
     for (size_t i = 0; i < n; ++i) step[i] = -step[i];
     reusedNorm_ = combinationNorm({{1.0, reusedStep_.get()}});
@@ -731,7 +740,7 @@ RCP<Teuchos::ParameterList> noxParameters(bool backtrack) {
   auto& newton = dir.sublist("Newton");
   newton.set("Forcing Term Method", "Constant");
   newton.set("Rescue Bad Newton Solve", true);
-  newton.sublist("Linear Solver").set("Tolerance", 1e-10);
+  newton.sublist("Linear Solver").set("Tolerance", kLinearTolerance);
   p->sublist("Solver Options").set("Status Test Check Type", "Complete");
   auto& print = p->sublist("Printing");
   print.set("Output Information",
@@ -908,10 +917,14 @@ struct NewtonSolver::Impl {
     model->invalidateCache();
 
     const int k = static_cast<int>(report.iterations.size());
-    std::ostringstream norms;
-    norms << std::setprecision(6) << "|F| = " << lastResidual(report)
-          << ", relative update = " << (k > 0 ? report.iterations.back().relativeUpdate : NAN)
-          << ", initial |F| = " << report.initialResidualNorm;
+    // Formatted for a failure only (a stream costs 1 % of a J-lay time step).
+    const auto norms = [&] {
+      std::ostringstream text;
+      text << std::setprecision(6) << "|F| = " << lastResidual(report)
+           << ", relative update = " << (k > 0 ? report.iterations.back().relativeUpdate : NAN)
+           << ", initial |F| = " << report.initialResidualNorm;
+      return text.str();
+    };
     if (failure.empty() && status != NOX::StatusTest::Converged) {
       std::ostringstream msg;
       if (finiteTest->getStatus() == NOX::StatusTest::Failed)
@@ -932,8 +945,8 @@ struct NewtonSolver::Impl {
     std::vector<double> result = sawInitial ? solutionOf(solver) : x;
     const bool finite = allFinite(result);
     if (finite) x.swap(result);
-    if (!failure.empty()) return failure + "; " + norms.str();
-    if (!finite) return "non-finite iterate after convergence; " + norms.str();
+    if (!failure.empty()) return failure + "; " + norms();
+    if (!finite) return "non-finite iterate after convergence; " + norms();
     return {};
   }
   static double lastResidual(const SolveReport& r) {
