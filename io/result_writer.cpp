@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 namespace pipelay {
 
@@ -376,58 +377,16 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
   frames_.emplace_back(loadFactor, relative);
 }
 
-void StageWriter::recordStep(const StepRecord& record) { steps_.push_back(record); }
-
-void StageWriter::setHistoryColumns(const std::vector<std::string>& names) {
-  historyStarted_ = true;
-  for (const std::string& name : names)
-    if (std::find(historyNames_.begin(), historyNames_.end(), name) == historyNames_.end())
-      historyNames_.push_back(name);
-  historyValueOf_.assign(historyNames_.size(), -1);
-  for (size_t i = 0; i < names.size(); ++i) {
-    const auto column = std::find(historyNames_.begin(), historyNames_.end(), names[i]);
-    historyValueOf_[column - historyNames_.begin()] = static_cast<int>(i);
-  }
-  historyValues_ = names.size();
+void StageWriter::recordStep(const StepRecord& record) {
+  pendingSteps_.push_back(record);
+  if (pendingSteps_.size() == kBatch) formatPendingSteps();
 }
 
-void StageWriter::recordHistory(double time, const std::vector<double>& values) {
-  if (!historyStarted_ || values.size() != historyValues_)
-    throw std::logic_error("StageWriter::recordHistory: " + std::to_string(values.size()) +
-                           " values for " + std::to_string(historyValues_) + " columns");
-  std::string row;
-  appendNumber(row, time);
-  for (const int i : historyValueOf_) {
-    row += ',';
-    if (i >= 0) appendNumber(row, values[i]);  // a column this row does not have stays empty
-  }
-  historyRows_.emplace_back(std::move(row), static_cast<int>(historyValueOf_.size()));
-}
-
-void StageWriter::finish() {
-  background_.wait();  // the frames the .pvd lists, and any error writing them
-  const fs::path stage(directory_);
-
-  if (historyStarted_) {  // history.csv: one row per time step
-    std::string text = "time_s";
-    for (const std::string& name : historyNames_) text += "," + name;
-    text += '\n';
-    for (const auto& [row, columns] : historyRows_) {
-      text += row;
-      // The columns that came after this row: empty.
-      text.append(historyNames_.size() - columns, ',');
-      text += '\n';
-    }
-    writeFileAtomically(stage / "history.csv", text);
-  }
-
-  // convergence.csv: always, it is the log of the solve. new_tangent and reused_tangent_update
-  // (blank when not computed) tell a modified-Newton solve's iterations apart (NewtonIteration).
-  {
-    std::string out =
-        "step,load_factor,converged,iteration,residual_norm,relative_update,new_tangent,"
-        "reused_tangent_update\n";
-    for (const StepRecord& record : steps_) {
+void StageWriter::formatPendingSteps() {
+  if (pendingSteps_.empty()) return;
+  background_.submit([this, records = std::exchange(pendingSteps_, {})] {
+    std::string& out = convergenceRows_;
+    for (const StepRecord& record : records) {
       auto row = [&](int iteration, double residual, const NewtonIteration* it) {
         appendNumber(out, record.step);
         out += ',';
@@ -451,6 +410,70 @@ void StageWriter::finish() {
         row(static_cast<int>(i) + 1, record.report.iterations[i].residualNorm,
             &record.report.iterations[i]);
     }
+  });
+}
+
+void StageWriter::setHistoryColumns(const std::vector<std::string>& names) {
+  historyStarted_ = true;
+  for (const std::string& name : names)
+    if (std::find(historyNames_.begin(), historyNames_.end(), name) == historyNames_.end())
+      historyNames_.push_back(name);
+  historyValueOf_.assign(historyNames_.size(), -1);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto column = std::find(historyNames_.begin(), historyNames_.end(), names[i]);
+    historyValueOf_[column - historyNames_.begin()] = static_cast<int>(i);
+  }
+  historyValues_ = names.size();
+}
+
+void StageWriter::recordHistory(double time, const std::vector<double>& values) {
+  if (!historyStarted_ || values.size() != historyValues_)
+    throw std::logic_error("StageWriter::recordHistory: " + std::to_string(values.size()) +
+                           " values for " + std::to_string(historyValues_) + " columns");
+  pendingHistory_.push_back({time, values, historyValueOf_});
+  if (pendingHistory_.size() == kBatch) formatPendingHistory();
+}
+
+void StageWriter::formatPendingHistory() {
+  if (pendingHistory_.empty()) return;
+  background_.submit([this, rows = std::exchange(pendingHistory_, {})] {
+    for (const HistoryRow& row : rows) {
+      std::string text;
+      appendNumber(text, row.time);
+      for (const int i : row.valueOf) {
+        text += ',';
+        if (i >= 0) appendNumber(text, row.values[i]);  // a column this row does not have: empty
+      }
+      historyRows_.emplace_back(std::move(text), static_cast<int>(row.valueOf.size()));
+    }
+  });
+}
+
+void StageWriter::finish() {
+  formatPendingSteps();
+  formatPendingHistory();
+  background_.wait();  // the rows, the frames the .pvd lists, and any error writing them
+  const fs::path stage(directory_);
+
+  if (historyStarted_) {  // history.csv: one row per time step
+    std::string text = "time_s";
+    for (const std::string& name : historyNames_) text += "," + name;
+    text += '\n';
+    for (const auto& [row, columns] : historyRows_) {
+      text += row;
+      // The columns that came after this row: empty.
+      text.append(historyNames_.size() - columns, ',');
+      text += '\n';
+    }
+    writeFileAtomically(stage / "history.csv", text);
+  }
+
+  // convergence.csv: always, it is the log of the solve. new_tangent and reused_tangent_update
+  // (blank when not computed) tell a modified-Newton solve's iterations apart (NewtonIteration).
+  {
+    const std::string out =
+        "step,load_factor,converged,iteration,residual_norm,relative_update,new_tangent,"
+        "reused_tangent_update\n" + convergenceRows_;
     writeFileAtomically(stage / "convergence.csv", out);
   }
 

@@ -62,14 +62,28 @@ class StageWriter {
   std::string directory_;
   std::string stageName_;
   OutputSpec spec_;
+  // The convergence log's and the history's rows are formatted on the background thread, a batch
+  // of kBatch steps at a time (formatting a number costs ~1k instructions: a 20-element J-lay
+  // step's history row alone is 1.5 % of its time step, its log rows cost as much at the end).
+  static constexpr size_t kBatch = 64;
+  void formatPendingSteps();
+  void formatPendingHistory();
   std::vector<std::pair<double, std::string>> frames_;  // load factor, vtu file name
-  std::vector<StepRecord> steps_;
+  std::vector<StepRecord> pendingSteps_;  // recorded, not yet handed to the background thread
+  std::string convergenceRows_;           // convergence.csv's rows so far (the background's)
   bool historyStarted_ = false;
   std::vector<std::string> historyNames_;  // every column so far, in the order they came
   std::vector<int> historyValueOf_;        // per column: its index in recordHistory's values, or -1
   size_t historyValues_ = 0;               // values per row
-  // history.csv's rows so far, each with the values of the first n columns of historyNames_
-  // (those there were when it was recorded), the absent ones empty.
+  // History rows not yet formatted: time, the values as recorded and historyValueOf_ then.
+  struct HistoryRow {
+    double time;
+    std::vector<double> values;
+    std::vector<int> valueOf;
+  };
+  std::vector<HistoryRow> pendingHistory_;
+  // history.csv's rows so far (the background's), each with the values of the first n columns of
+  // historyNames_ (those there were when it was recorded), the absent ones empty.
   std::vector<std::pair<std::string, int>> historyRows_;
   // Last frame, for the CSV files.
   const Model* model_ = nullptr;
