@@ -219,6 +219,25 @@ inline Vector9d toVariables(const Geometry& g, const FrameGradient& f, const Vec
   return r;
 }
 
+// asin(x) for the sines of the local rotations, which for a mesh fine enough to follow the pipe's
+// curvature stay below 1/8 (7 degrees): there the Taylor series to x^17, whose omitted terms sum
+// to less than 1e-18 of x, is within an ulp of libm's asin at a third of its instructions and no
+// call; beyond, libm's.
+inline double localAsin(double x) {
+  if (!(std::abs(x) <= 0.125)) return std::asin(x);
+  // The series' coefficients (2n)! / (4^n (n!)^2 (2n + 1)) for n = 8 down to 1, by Horner in x^2.
+  const double z = x * x;
+  double p = 6435.0 / 557056;
+  p = p * z + 143.0 / 10240;
+  p = p * z + 231.0 / 13312;
+  p = p * z + 63.0 / 2816;
+  p = p * z + 35.0 / 1152;
+  p = p * z + 5.0 / 112;
+  p = p * z + 3.0 / 40;
+  p = p * z + 1.0 / 6;
+  return x + x * z * p;
+}
+
 // asin(s/2) and its first two derivatives with respect to s, with a clear error where the local
 // rotation leaves the formulation's range.
 struct LocalRotation {
@@ -228,7 +247,7 @@ inline LocalRotation localRotation(double twiceSine) {
   if (!(std::abs(twiceSine) < 2.0))
     throw std::domain_error("corotational element: local rotation beyond 90 degrees");
   const double x = 0.5 * twiceSine, c2 = 1.0 - x * x, d = 1.0 / std::sqrt(c2);
-  return {std::asin(x), 0.5 * d, 0.25 * x * d / c2};
+  return {localAsin(x), 0.5 * d, 0.25 * x * d / c2};
 }
 
 // K_l of (5) applied to d_l: it couples only psi1 with psi2, theta1 with theta2 and phi1 with
