@@ -60,6 +60,7 @@ using Eigen::Vector3d;
 using Vector9d = Eigen::Matrix<double, 9, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Matrix63 = Eigen::Matrix<double, 6, 3>;
+using Array6d = Eigen::Array<double, 6, 1>;
 
 // m += ~v, the cross-product matrix (~v x = v x x), into any 3x3 matrix or block.
 template <typename Block>
@@ -219,16 +220,15 @@ inline Vector9d toVariables(const Geometry& g, const FrameGradient& f, const Vec
   return r;
 }
 
-// asin(x) for the sines of the local rotations, which for a mesh fine enough to follow the pipe's
-// curvature stay below 1/8 (7 degrees): there the Taylor series to x^17, whose omitted terms sum
-// to less than 1e-18 of x, is within an ulp of libm's asin at a third of its instructions and no
-// call; beyond, libm's.
-inline double localAsin(double x) {
-  if (!(std::abs(x) <= 0.125)) return std::asin(x);
+// asin(x) for |x| <= 1/8 (7 degrees), where the sines of the local rotations stay for a mesh fine
+// enough to follow the pipe's curvature: the Taylor series to x^17, whose omitted terms sum to less
+// than 1e-18 of x, within an ulp of libm's asin at a third of its instructions and no call. For a
+// double or, element by element, an array.
+template <typename T>
+inline T asinSeries(const T& x) {
   // The series' coefficients (2n)! / (4^n (n!)^2 (2n + 1)) for n = 8 down to 1, by Horner in x^2.
-  const double z = x * x;
-  double p = 6435.0 / 557056;
-  p = p * z + 143.0 / 10240;
+  const T z = x * x;
+  T p = z * (6435.0 / 557056) + 143.0 / 10240;
   p = p * z + 231.0 / 13312;
   p = p * z + 63.0 / 2816;
   p = p * z + 35.0 / 1152;
@@ -238,15 +238,23 @@ inline double localAsin(double x) {
   return x + x * z * p;
 }
 
-// asin(s/2) and its first two derivatives with respect to s, with a clear error where the local
-// rotation leaves the formulation's range.
-struct LocalRotation {
-  double value, first, second;
+// asin of the six sines at once, as one vector series when all are small (as good as always),
+// else each by the series or libm's asin.
+inline Array6d localAsin(const Array6d& x) {
+  if ((x.abs() <= 0.125).all()) return asinSeries(x);
+  return x.unaryExpr([](double v) { return std::abs(v) <= 0.125 ? asinSeries(v) : std::asin(v); });
+}
+
+// asin(s/2) and its first two derivatives with respect to s for the six twice-sines (node 1's
+// psi, theta, phi, then node 2's), with a clear error where a local rotation leaves the
+// formulation's range.
+struct LocalRotations {
+  Array6d value, first, second;
 };
-inline LocalRotation localRotation(double twiceSine) {
-  if (!(std::abs(twiceSine) < 2.0))
+inline LocalRotations localRotations(const Array6d& twiceSine) {
+  if (!(twiceSine.abs() < 2.0).all())
     throw std::domain_error("corotational element: local rotation beyond 90 degrees");
-  const double x = 0.5 * twiceSine, c2 = 1.0 - x * x, d = 1.0 / std::sqrt(c2);
+  const Array6d x = 0.5 * twiceSine, c2 = 1.0 - x * x, d = 1.0 / c2.sqrt();
   return {localAsin(x), 0.5 * d, 0.25 * x * d / c2};
 }
 
@@ -501,23 +509,22 @@ void scatterTangent(const Hessian& H, Eigen::Matrix<double, 12, 12, Eigen::RowMa
 constexpr int kLocalIndex[6] = {0, 1, 2, 4, 5, 6};  // of the rotational DOF in d_l
 
 // Local DOF (3) of geometry g and their forces; u_l = L - L0 written so that small elongations
-// keep their digits. first/second receive d d_l / d s and d2 d_l / d s2 (s the twice-sine) of the
-// rotational DOF, node 1 then 2.
-void setSection(const Geometry& g, double restLength, const BeamStiffness& k,
-                CorotationalSection& out, double first[6], double second[6]) {
-  const Vector3d s1 = twiceSines(g.E, g.T), s2 = twiceSines(g.E, g.U);
-  const double twiceSine[6] = {s1[0], s1[1], s1[2], s2[0], s2[1], s2[2]};
-  for (int j = 0; j < 6; ++j) {
-    const LocalRotation d = localRotation(twiceSine[j]);
-    out.localDeformation[kLocalIndex[j]] = d.value;
-    first[j] = d.first;
-    second[j] = d.second;
-  }
+// keep their digits. Returns the rotational DOF with their first and second derivatives with
+// respect to the twice-sines, node 1 then 2.
+LocalRotations setSection(const Geometry& g, double restLength, const BeamStiffness& k,
+                          CorotationalSection& out) {
+  Array6d twiceSine;
+  twiceSine.head<3>() = twiceSines(g.E, g.T).array();
+  twiceSine.tail<3>() = twiceSines(g.E, g.U).array();
+  const LocalRotations d = localRotations(twiceSine);
+  out.localDeformation.head<3>() = d.value.head<3>();
+  out.localDeformation.tail<3>() = d.value.tail<3>();
   out.localDeformation[3] =
       (g.lengthSquared - restLength * restLength) / (g.length + restLength);
   out.localForce = localStiffnessTimes(k, restLength, out.localDeformation);
   out.frame = g.E;
   out.length = g.length;
+  return d;
 }
 
 }  // namespace
@@ -525,8 +532,7 @@ void setSection(const Geometry& g, double restLength, const BeamStiffness& k,
 CorotationalSection evaluateCorotationalSection(const ElementNodes& nodes, double restLength,
                                                 const BeamStiffness& k) {
   CorotationalSection out;
-  double first[6], second[6];
-  setSection(elementGeometry(nodes), restLength, k, out, first, second);
+  setSection(elementGeometry(nodes), restLength, k, out);
   return out;
 }
 
@@ -534,8 +540,8 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
                                                  const BeamStiffness& k, bool wantTangent) {
   const Geometry g = elementGeometry(nodes);
   CorotationalResponse out;
-  double first[6], second[6];
-  setSection(g, restLength, k, out, first, second);
+  const LocalRotations d = setSection(g, restLength, k, out);
+  const double* first = d.first.data();
 
   // F = gradient of Phi + N L, lambda = d' f, N = f_axial; mapped to the twelve nodal DOF
   // [u1 w1 u2 w2] (the chord change is u2 - u1).
@@ -559,7 +565,7 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
   TwiceSineGradients s;
   setNodeTwiceSineGradients(g, g.T, 0, s);
   setNodeTwiceSineGradients(g, g.U, 1, s);
-  FrameHessian F = firstDerivativeProducts(s, k, restLength, first, second, force);
+  FrameHessian F = firstDerivativeProducts(s, k, restLength, first, d.second.data(), force);
   addTwiceSineCurvature(g, P, Q, F);
   Hessian H = chainRule(g, F);
   addChordTerms(g, k.EA / restLength, axialForce, f.onE1, H);
