@@ -238,24 +238,23 @@ inline T asinSeries(const T& x) {
   return x + x * z * p;
 }
 
-// asin of the six sines at once, as one vector series when all are small (as good as always),
-// else each by the series or libm's asin.
-inline Array6d localAsin(const Array6d& x) {
-  if ((x.abs() <= 0.125).all()) return asinSeries(x);
-  return x.unaryExpr([](double v) { return std::abs(v) <= 0.125 ? asinSeries(v) : std::asin(v); });
-}
-
 // asin(s/2) and its first two derivatives with respect to s for the six twice-sines (node 1's
 // psi, theta, phi, then node 2's), with a clear error where a local rotation leaves the
-// formulation's range.
+// formulation's range. The sines' largest magnitude decides both: the range, and whether all six
+// take one vector series (as good as always) or each the series or libm's asin.
 struct LocalRotations {
   Array6d value, first, second;
 };
 inline LocalRotations localRotations(const Array6d& twiceSine) {
-  if (!(twiceSine.abs() < 2.0).all())
+  const Array6d x = 0.5 * twiceSine;
+  const double largest = x.abs().maxCoeff<Eigen::PropagateNaN>();
+  if (!(largest < 1.0))
     throw std::domain_error("corotational element: local rotation beyond 90 degrees");
-  const Array6d x = 0.5 * twiceSine, c2 = 1.0 - x * x, d = 1.0 / c2.sqrt();
-  return {localAsin(x), 0.5 * d, 0.25 * x * d / c2};
+  const Array6d c2 = 1.0 - x * x, d = 1.0 / c2.sqrt();
+  const Array6d value = largest <= 0.125 ? asinSeries(x) : x.unaryExpr([](double v) {
+    return std::abs(v) <= 0.125 ? asinSeries(v) : std::asin(v);
+  });
+  return {value, 0.5 * d, 0.25 * x * d / c2};
 }
 
 // K_l of (5) applied to d_l: it couples only psi1 with psi2, theta1 with theta2 and phi1 with
