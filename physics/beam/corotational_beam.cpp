@@ -57,6 +57,7 @@ Matrix12d deformationProjector(const Eigen::Vector3d& x1, const Eigen::Vector3d&
 
 void CorotationalBeam::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   const double a1 = c.stiffnessDamping;
+  const bool wantTangent = sink.wantsTangent();  // a virtual call, the same for every element
   for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
     const int a = element.node[0], b = element.node[1];
@@ -68,10 +69,10 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
       v << c.configuration.velocity[a], c.configuration.velocity[b];
       const Vector12d force = r.force + damping * v;
       const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
-      sink.addPair(a, b, force, sink.wantsTangent() ? &tangent : nullptr);
+      sink.addPair(a, b, force, wantTangent ? &tangent : nullptr);
     } else {
-      const CorotationalResponse r = evaluate(c, e, sink.wantsTangent());
-      sink.addPair(a, b, r.force, sink.wantsTangent() ? &r.tangent : nullptr);
+      const CorotationalResponse r = evaluate(c, e, wantTangent);
+      sink.addPair(a, b, r.force, wantTangent ? &r.tangent : nullptr);
     }
     // The element resolves its nodes' positions only to 1e-16 of the coordinates: a stiff element
     // far from the origin cannot balance forces below its stiffness times that (10 ulps for
