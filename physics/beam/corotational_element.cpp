@@ -89,17 +89,22 @@ inline Eigen::Matrix<double, Left::RowsAtCompileTime, 3> timesTransposed(const L
   return r;
 }
 
+// What an evaluation reads: the local state alone (evaluateCorotationalSection), or also what the
+// nodal forces and the tangent take, the spin terms of the geometry and the derivatives of the
+// local rotations.
+enum class Use { section, forces };
+
 // The element's configuration at a = 0. Arrays count from 0 where the formulas count from 1:
 // E.col(0) is e1, R.col(1) is r2, kappa[2] is kappa_3.
 struct Geometry {
   Matrix3d T, U;  // nodal triads [t1 t2 t3], [u1 u2 u3]
   Matrix3d R;     // mean rotation [r1 r2 r3]
-  Vector3d w;     // tan(theta/4) n for the relative rotation theta n from T to U (G above)
+  Vector3d w;     // tan(theta/4) n for the relative rotation theta n from T to U (G above); forces
   double length = 0, lengthSquared = 0;
   Matrix3d E;                   // element frame [e1 e2 e3]
   Vector3d n;                   // e1 + r1, the direction of Crisfield's correction
   double kappa[3] = {0, 0, 0};  // [1], [2]: r2 . e1, r3 . e1, the size of the correction
-  Vector3d kappaOnGamma[3];     // [1], [2]: r_i x e1, kappa_i's gradient on dgamma (on de1: r_i)
+  Vector3d kappaOnGamma[3];  // [1], [2]: r_i x e1, kappa_i's gradient on dgamma (de1: r_i); forces
 };
 
 // Crisfield's mean rotation as the oracle takes it, the normalised sum of the nodal quaternions
@@ -110,22 +115,29 @@ struct Geometry {
 //   gamma = sigma/2 + 1/2 delta x w
 //           - (delta.sigma) w/8 + (delta.w) sigma/8 + (delta.w)(delta x w)/8 + O(|a|^3).
 // The first line is G; the second is used by addMeanRotationSecondOrder.
+template <Use use>
 void setMeanRotation(const Eigen::Quaterniond& q1, const Eigen::Quaterniond& q2, Geometry& g) {
   const Eigen::Vector4d sum = q1.coeffs() + q2.coeffs();
   g.R = Eigen::Quaterniond(sum / sum.norm()).toRotationMatrix();
-  // q2 q1* = [cos(theta/2), sin(theta/2) n], with cos(theta/2) = q1 . q2 >= 0.
-  const Eigen::Quaterniond relative = q2 * q1.conjugate();
-  g.w = relative.vec() / (1.0 + relative.w());
+  if constexpr (use == Use::forces) {
+    // q2 q1* = [cos(theta/2), sin(theta/2) n], with cos(theta/2) = q1 . q2 >= 0.
+    const Eigen::Quaterniond relative = q2 * q1.conjugate();
+    g.w = relative.vec() / (1.0 + relative.w());
+  }
 }
 
-Geometry elementGeometry(const ElementNodes& nodes) {
+// Not inlined (as setSection): inlined into evaluateCorotationalElement, the only caller of their
+// force versions, the two cost it more in spills than their calls do (2.4k instructions per J-lay
+// step, callgrind).
+template <Use use>
+[[gnu::noinline]] Geometry elementGeometry(const ElementNodes& nodes) {
   Geometry g;
   g.T = nodes.q1.toRotationMatrix();
   g.U = nodes.q2.toRotationMatrix();
   // q and -q are one rotation; the mean needs the pair on the same side.
   const Eigen::Quaterniond q2 =
       nodes.q1.dot(nodes.q2) < 0 ? Eigen::Quaterniond(-nodes.q2.coeffs()) : nodes.q2;
-  setMeanRotation(nodes.q1, q2, g);
+  setMeanRotation<use>(nodes.q1, q2, g);
 
   const Vector3d chord = nodes.x2 - nodes.x1;
   g.lengthSquared = chord.squaredNorm();
@@ -137,7 +149,7 @@ Geometry elementGeometry(const ElementNodes& nodes) {
     const Vector3d r = g.R.col(i);
     g.kappa[i] = r.dot(e1);
     g.E.col(i) = r - (0.5 * g.kappa[i]) * g.n;
-    g.kappaOnGamma[i] = r.cross(e1);
+    if constexpr (use == Use::forces) g.kappaOnGamma[i] = r.cross(e1);
   }
   return g;
 }
@@ -223,9 +235,10 @@ inline Vector9d toVariables(const Geometry& g, const FrameGradient& f, const Vec
 // asin(x) for |x| <= 1/8 (7 degrees), where the sines of the local rotations stay for a mesh fine
 // enough to follow the pipe's curvature: the Taylor series to x^17, whose omitted terms sum to less
 // than 1e-18 of x, within an ulp of libm's asin at a third of its instructions and no call. For a
-// double or, element by element, an array.
+// double or, element by element, an array. Always inlined: as a call its array goes through memory
+// and the call costs more than the series.
 template <typename T>
-inline T asinSeries(const T& x) {
+[[gnu::always_inline]] inline T asinSeries(const T& x) {
   // The series' coefficients (2n)! / (4^n (n!)^2 (2n + 1)) for n = 8 down to 1, by Horner in x^2.
   const T z = x * x;
   T p = z * (6435.0 / 557056) + 143.0 / 10240;
@@ -238,23 +251,29 @@ inline T asinSeries(const T& x) {
   return x + x * z * p;
 }
 
-// asin(s/2) and its first two derivatives with respect to s for the six twice-sines (node 1's
-// psi, theta, phi, then node 2's), with a clear error where a local rotation leaves the
-// formulation's range. The sines' largest magnitude decides both: the range, and whether all six
-// take one vector series (as good as always) or each the series or libm's asin.
+// asin(s/2) and (for the forces) its first two derivatives with respect to s for the six
+// twice-sines (node 1's psi, theta, phi, then node 2's), with a clear error where a local rotation
+// leaves the formulation's range. The sines' largest magnitude decides both the range and whether
+// all six take one vector series (as good as always) or each the series or libm's asin.
 struct LocalRotations {
   Array6d value, first, second;
 };
+template <Use use>
 inline LocalRotations localRotations(const Array6d& twiceSine) {
   const Array6d x = 0.5 * twiceSine;
   const double largest = x.abs().maxCoeff<Eigen::PropagateNaN>();
   if (!(largest < 1.0))
     throw std::domain_error("corotational element: local rotation beyond 90 degrees");
-  const Array6d c2 = 1.0 - x * x, d = 1.0 / c2.sqrt();
-  const Array6d value = largest <= 0.125 ? asinSeries(x) : x.unaryExpr([](double v) {
+  LocalRotations r;
+  r.value = largest <= 0.125 ? asinSeries(x) : x.unaryExpr([](double v) {
     return std::abs(v) <= 0.125 ? asinSeries(v) : std::asin(v);
   });
-  return {value, 0.5 * d, 0.25 * x * d / c2};
+  if constexpr (use == Use::forces) {
+    const Array6d c2 = 1.0 - x * x, d = 1.0 / c2.sqrt();
+    r.first = 0.5 * d;
+    r.second = 0.25 * x * d / c2;
+  }
+  return r;
 }
 
 // K_l of (5) applied to d_l: it couples only psi1 with psi2, theta1 with theta2 and phi1 with
@@ -508,14 +527,15 @@ void scatterTangent(const Hessian& H, Eigen::Matrix<double, 12, 12, Eigen::RowMa
 constexpr int kLocalIndex[6] = {0, 1, 2, 4, 5, 6};  // of the rotational DOF in d_l
 
 // Local DOF (3) of geometry g and their forces; u_l = L - L0 written so that small elongations
-// keep their digits. Returns the rotational DOF with their first and second derivatives with
-// respect to the twice-sines, node 1 then 2.
-LocalRotations setSection(const Geometry& g, double restLength, const BeamStiffness& k,
-                          CorotationalSection& out) {
+// keep their digits. Returns the rotational DOF with (for the forces) their first and second
+// derivatives with respect to the twice-sines, node 1 then 2.
+template <Use use>
+[[gnu::noinline]] LocalRotations setSection(const Geometry& g, double restLength,
+                                            const BeamStiffness& k, CorotationalSection& out) {
   Array6d twiceSine;
   twiceSine.head<3>() = twiceSines(g.E, g.T).array();
   twiceSine.tail<3>() = twiceSines(g.E, g.U).array();
-  const LocalRotations d = localRotations(twiceSine);
+  const LocalRotations d = localRotations<use>(twiceSine);
   out.localDeformation.head<3>() = d.value.head<3>();
   out.localDeformation.tail<3>() = d.value.tail<3>();
   out.localDeformation[3] =
@@ -531,15 +551,15 @@ LocalRotations setSection(const Geometry& g, double restLength, const BeamStiffn
 CorotationalSection evaluateCorotationalSection(const ElementNodes& nodes, double restLength,
                                                 const BeamStiffness& k) {
   CorotationalSection out;
-  setSection(elementGeometry(nodes), restLength, k, out);
+  setSection<Use::section>(elementGeometry<Use::section>(nodes), restLength, k, out);
   return out;
 }
 
 CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, double restLength,
                                                  const BeamStiffness& k, bool wantTangent) {
-  const Geometry g = elementGeometry(nodes);
+  const Geometry g = elementGeometry<Use::forces>(nodes);
   CorotationalResponse out;
-  const LocalRotations d = setSection(g, restLength, k, out);
+  const LocalRotations d = setSection<Use::forces>(g, restLength, k, out);
   const double* first = d.first.data();
 
   // F = gradient of Phi + N L, lambda = d' f, N = f_axial; mapped to the twelve nodal DOF
