@@ -1,8 +1,10 @@
 // Plugins load from the build folder and say what is missing.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "plugins/plugin_library.h"
 #include "solver/optional/optional_solvers.h"
@@ -27,6 +29,17 @@ TEST(PluginLibrary, FindsTheOptionalSolversAndNamesWhatIsMissing) {
   EXPECT_NE(noLibrary.find("cannot find"), std::string::npos) << noLibrary;
   const std::string noSymbol = messageOf(solver_detail::kOptionalSolversPlugin, "no_such_function");
   EXPECT_NE(noSymbol.find("no_such_function"), std::string::npos) << noSymbol;
+}
+
+// A program in the build folder (the tests, benchmarks) may take the build's plugins; one copied
+// out of it only those beside it, which came with it.
+TEST(PluginLibrary, OnlyProgramsInTheBuildFolderTakeItsPlugins) {
+  using Folders = std::vector<std::filesystem::path>;
+  const std::filesystem::path build = "/srv/pipelay/build";
+  EXPECT_EQ(pluginFolders(build / "pipelay", build), Folders{build});
+  EXPECT_EQ(pluginFolders(build / "tests" / "pipelay_tests", build), (Folders{build / "tests", build}));
+  EXPECT_EQ(pluginFolders("/opt/bin/pipelay", build), Folders{"/opt/bin"});
+  EXPECT_EQ(pluginFolders("/srv/pipelay/build2/pipelay", build), Folders{"/srv/pipelay/build2"});
 }
 
 }  // namespace

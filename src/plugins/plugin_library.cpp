@@ -12,17 +12,15 @@ namespace pipelay {
 
 namespace {
 
-// Where plugins are looked for: next to the program (an installed copy), then the build folder
-// (tests and benchmarks run from its subfolders).
-std::vector<std::filesystem::path> pluginFolders() {
-  std::vector<std::filesystem::path> folders;
+// Whether `inner` is `outer` or inside it, symbolic links resolved (/proc/self/exe gives the
+// program's resolved path; the build folder is the path CMake was given).
+bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
   std::error_code error;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) folders.push_back(self.parent_path());
-  const std::filesystem::path build(PIPELAY_PLUGIN_DIR);
-  if (folders.empty() || !std::filesystem::equivalent(folders.front(), build, error))
-    folders.push_back(build);
-  return folders;
+  const std::filesystem::path a = std::filesystem::weakly_canonical(inner, error);
+  const std::filesystem::path b = std::filesystem::weakly_canonical(outer, error);
+  if (error) return false;
+  const std::filesystem::path relative = a.lexically_relative(b);
+  return !relative.empty() && *relative.begin() != "..";
 }
 
 struct Plugin {
@@ -39,14 +37,33 @@ Plugin& pluginEntry(const std::string& library) {
 
 }  // namespace
 
+std::vector<std::filesystem::path> pluginFolders(const std::filesystem::path& program,
+                                                 const std::filesystem::path& build) {
+  std::vector<std::filesystem::path> folders{program.parent_path()};
+  std::error_code error;
+  const bool same = std::filesystem::weakly_canonical(folders.front(), error) ==
+                    std::filesystem::weakly_canonical(build, error);
+  if (within(program, build) && !same) folders.push_back(build);
+  return folders;
+}
+
 std::string pluginPath(const std::string& library) {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error)
+    throw std::runtime_error("cannot find the plugin " + library + ": /proc/self/exe: " + error.message());
   std::string folders;
-  for (const std::filesystem::path& folder : pluginFolders()) {
+  for (const std::filesystem::path& folder : pluginFolders(self, PIPELAY_PLUGIN_DIR)) {
     const std::filesystem::path path = folder / library;
     if (std::filesystem::exists(path)) return path.string();
     folders += (folders.empty() ? "" : " or ") + folder.string();
   }
-  throw std::runtime_error("cannot find the plugin " + library + " in " + folders);
+  const bool copied = !within(self, PIPELAY_PLUGIN_DIR);
+  throw std::runtime_error("cannot find the plugin " + library + " in " + folders +
+                           (copied ? " (a pipelay outside its build folder " PIPELAY_PLUGIN_DIR
+                                     " takes the plugins beside it: copy that build's "
+                                     "libpipelay_*.so there too)"
+                                   : ""));
 }
 
 void* pluginSymbol(const std::string& library, const std::string& symbol) {

@@ -7,13 +7,22 @@
 // loading HDF5 while the stages run).
 #pragma once
 
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace pipelay {
 
-// Where plugin `library` (a file name such as "libpipelay_checkpoints.so") is: in the running
-// program's folder, else in the build folder it was built in. Throws std::runtime_error naming the
-// library and the folders when it is in neither.
+// The folders a program at `program` (its file) looks for plugins in: its own, then the build
+// folder `build` the program was built in, but only when the program lies inside that folder (the
+// tests and benchmarks in its subfolders). A program copied out of the build folder takes the
+// plugins beside it, never the build's: those may have been rebuilt since, for another layout of
+// the types they share with the program.
+std::vector<std::filesystem::path> pluginFolders(const std::filesystem::path& program,
+                                                 const std::filesystem::path& build);
+// Where plugin `library` (a file name such as "libpipelay_checkpoints.so") is, in the running
+// program's pluginFolders. Throws std::runtime_error naming the library and the folders when it is
+// in none.
 std::string pluginPath(const std::string& library);
 // The address of `symbol` in plugin `library`, loaded on first use. Thread-safe: two threads may
 // load two plugins at once. Throws std::runtime_error naming the library and what failed.
