@@ -64,7 +64,7 @@ set_source_files_properties(physics/waves/wave_field.cpp physics/vessel/vessel_m
 target_compile_options(pipelay_core PRIVATE -O3)
 
 # Plugins (src/plugins/plugin_library.h): parts built as shared libraries of their own, loaded when
-# first needed, from the program's folder or else this build folder.
+# first needed, from the program's folder or else (for the programs inside it) this build folder.
 add_library(pipelay_plugins STATIC src/plugins/plugin_library.cpp)
 target_include_directories(pipelay_plugins PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(pipelay_plugins PRIVATE PIPELAY_PLUGIN_DIR="${CMAKE_BINARY_DIR}")
