@@ -353,8 +353,9 @@ class ProblemModel : public Thyra::StateFuncModelEvaluatorBase<double> {
 class TimedGroup : public NOX::Thyra::Group {
  public:
   // A reused tangent's step is taken when it is at most this share of the step before it: each
-  // such step then gains a digit for the price of a residual, where a new tangent costs about two
-  // residuals and its factorisation (and squares the error).
+  // such step then gains a digit for the price of a residual, where a new tangent costs about three
+  // residuals and its factorisation (and squares the error). (0.03 to 0.5 cost the dynamic J-lay
+  // the same within 1 %; not taking them at all, 20 % more.)
   static constexpr double kMaxContraction = 0.1;
 
   TimedGroup(const NOX::Thyra::Vector& x0, const RCP<ProblemModel>& model,
@@ -374,7 +375,6 @@ class TimedGroup : public NOX::Thyra::Group {
   void startSolve(bool modified) {
     modified_ = modified;
     factored_ = false;
-    lastStepNorm_ = std::numeric_limits<double>::infinity();
     reusedStepHere_ = takeReusedStep_ = false;
   }
   // At the current iterate (after computeF): epsilon of the reused tangent's step from it, NaN
