@@ -91,11 +91,36 @@ TEST(JLayDynamic, HalfTheTimeStepKeepsThePipeOnTheSeabed) {
   EXPECT_LT(lift, 1e-3);
 }
 
+// The scene's modified Newton against full Newton over 30 s (300 steps): the same motion within
+// what the relative-update tolerance allows, 1e-8 of |d| (~300 m) per step, ~3 um, over 300 steps,
+// and fewer new tangents than time steps and a quarter.
+TEST(JLayDynamic, ModifiedNewtonFollowsFullNewtonWithFewerTangents) {
+  const std::string text = replaced(fileText(kScene), "duration: 180", "duration: 30");
+  const LayRun full = run(replaced(text, "newton: modified", "newton: full"));
+  const LayRun modified = run(text);
+  ASSERT_EQ(full.states.size(), 300u);
+  ASSERT_EQ(modified.states.size(), 300u);
+  double largest = 0;
+  for (size_t k = 0; k < 300; ++k)
+    for (size_t n = 0; n < full.states[k].position.size(); ++n)
+      largest = std::max(largest, (full.states[k].position[n] - modified.states[k].position[n]).norm());
+  EXPECT_LT(largest, 1e-3);
+  EXPECT_GT(largest, 0.0);  // the two really are different solvers
+  auto tangents = [](const LayRun& r) {
+    int count = 0;
+    for (size_t k = r.reports.size() - 300; k < r.reports.size(); ++k)
+      for (const NewtonIteration& it : r.reports[k].iterations) count += it.newTangent;
+    return count / 300.0;
+  };
+  EXPECT_LT(tangents(modified), 1.5);
+  EXPECT_GE(tangents(full), 2.0);  // full Newton: a new tangent in each of 2 or more iterations
+}
+
 TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
   const LayRun r = run(fileText(kScene));
   ASSERT_EQ(r.states.size(), 1800u);  // no step failed for good
-  // Newton on every step of the lay stage (the last 1800 reports): few iterations, quadratic
-  // finish; the paper needs 2-3 per step.
+  // Newton on every step of the lay stage (the last 1800 reports): few iterations (the scene's
+  // modified Newton takes 1.7, 1.25 of them with a new tangent); the paper needs 2-3 per step.
   int total = 0, most = 0;
   for (size_t k = r.reports.size() - 1800; k < r.reports.size(); ++k) {
     const int n = static_cast<int>(r.reports[k].iterations.size());
