@@ -4,14 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dual.h"
+#include "vector3.h"
 
 namespace pipelay {
 
 namespace {
 
-using D = Dual<3>;
-using DV = DualVector3<3>;
 constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
@@ -62,44 +60,64 @@ SeabedSurface::Plane SeabedSurface::planeUnder(const Eigen::Vector3d& x) const {
   return {point, (Eigen::Vector3d::UnitZ() - dzds * direction_).normalized()};
 }
 
+// Written out with its derivative (what dual numbers over x gave, without their arithmetic on
+// constants' zero gradients). d(.) below is the gradient with respect to x.
 NodeContact nodeContact(const Eigen::Vector3d& x, const SeabedSurface& seabed, double penalty,
                         double radius, const FrictionCoefficients& mu, const Eigen::Vector3d& anchor,
                         const Eigen::Vector3d& axial, const Eigen::Vector3d& lateral) {
   NodeContact out;
   const SeabedSurface::Plane plane = seabed.planeUnder(x);
-  if (plane.normal.dot(x - plane.point) - radius >= 0) return out;
+  const Eigen::Vector3d& n = plane.normal;
+  const double gap = dot3(n, x - plane.point) - radius;  // d(gap) = n
+  if (gap >= 0) return out;
 
   // In contact: the penalty force along the normal, -p * gap.
-  const DV xs = DV::perturbed(x, 0);
-  const DV n(plane.normal);
-  const D gap = dot(n, xs - DV(plane.point)) - radius;
-  const D normalForce = -penalty * gap;
-  DV force = normalForce * n;
+  const double normalForce = -penalty * gap;
+  const Eigen::Vector3d dNormalForce = -penalty * n;
 
   // Friction from the stick anchor; a direction without friction contributes no gap. The stick
-  // force is -kappa (mu_a g_a a + mu_l g_l l), kappa = p (the paper's) or F_n / d_m.
-  const DV g = xs - DV(anchor);
-  const D ga = mu.axial > 0 ? dot(DV(axial), g) : D(0.0);
-  const D gl = mu.lateral > 0 ? dot(DV(lateral), g) : D(0.0);
-  const D kappa = mu.mobilisation > 0 ? normalForce * (1 / mu.mobilisation) : D(penalty);
-  const DV stick = (-kappa * mu.axial * ga) * DV(axial) + (-kappa * mu.lateral * gl) * DV(lateral);
-  const double slide = std::hypot(ga.v, gl.v);
-  out.slipGap = ga.v * axial + gl.v * lateral;
-  if (kappa.v * slide <= normalForce.v) {
-    force = force + stick;  // stick: a spring mu kappa to the anchor in each direction
+  // force is -kappa (mu_a g_a a + mu_l g_l l), kappa = p (the paper's) or F_n / d_m; c_a, c_l below
+  // are its coefficients of a and l.
+  const Eigen::Vector3d g = x - anchor;
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const double ga = mu.axial > 0 ? dot3(axial, g) : 0.0;
+  const double gl = mu.lateral > 0 ? dot3(lateral, g) : 0.0;
+  const Eigen::Vector3d& dga = mu.axial > 0 ? axial : zero;
+  const Eigen::Vector3d& dgl = mu.lateral > 0 ? lateral : zero;
+  const bool mobilised = mu.mobilisation > 0;
+  const double kappa = mobilised ? normalForce * (1 / mu.mobilisation) : penalty;
+  const Eigen::Vector3d dKappa = mobilised ? Eigen::Vector3d((1 / mu.mobilisation) * dNormalForce) : zero;
+  const double sa = -kappa * mu.axial, sl = -kappa * mu.lateral;
+  const double ca = sa * ga, cl = sl * gl;
+  const Eigen::Vector3d dca = sa * dga + ga * (-mu.axial * dKappa);
+  const Eigen::Vector3d dcl = sl * dgl + gl * (-mu.lateral * dKappa);
+  const Eigen::Vector3d stick = ca * axial + cl * lateral;
+  const Eigen::Matrix3d dStick = axial * dca.transpose() + lateral * dcl.transpose();
+
+  out.force = normalForce * n;
+  out.dForce = n * dNormalForce.transpose();
+  const double slide = std::hypot(ga, gl);
+  out.slipGap = ga * axial + gl * lateral;
+  if (kappa * slide <= normalForce) {
+    // Stick: a spring mu kappa to the anchor in each direction.
+    out.force += stick;
+    out.dForce += dStick;
   } else {
-    // Slip: the stick force brought back radially (in mu-scaled axes) onto the slip ellipse.
-    const D scaled = kappa * sqrt(ga * ga + gl * gl);
-    force = force + (normalForce / scaled) * stick;
+    // Slip: the stick force brought back radially (in mu-scaled axes) onto the slip ellipse,
+    // scaled by F_n / (kappa |g|).
+    const double length = std::sqrt(ga * ga + gl * gl);
+    const Eigen::Vector3d dLength = (ga * dga + gl * dgl) / length;
+    const double scaled = kappa * length;
+    const Eigen::Vector3d dScaled = kappa * dLength + length * dKappa;
+    const double ratio = normalForce / scaled;
+    const Eigen::Vector3d dRatio = (dNormalForce - ratio * dScaled) / scaled;
+    out.force += ratio * stick;
+    out.dForce += ratio * dStick + stick * dRatio.transpose();
     out.slipping = true;
-    out.slipGap *= normalForce.v / scaled.v;
+    out.slipGap *= ratio;
   }
   out.touching = true;
-  out.normalForce = normalForce.v;
-  for (int i = 0; i < 3; ++i) {
-    out.force[i] = force.c[i].v;
-    out.dForce.row(i) = force.c[i].g.transpose();
-  }
+  out.normalForce = normalForce;
   return out;
 }
 
@@ -160,19 +178,28 @@ NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
 }
 
 void Seabed::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
-  // Each node of the elements in play once.
-  std::vector<char> seen(c.model.nodeCount(), 0);
+  // Each node of the elements in play once. Per thread and kept from call to call, only this
+  // call's nodes cleared: allocating it was a fifth of the module's cost.
+  thread_local std::vector<char> seen;
+  seen.resize(c.model.nodeCount());
+  for (int e : c.elements)
+    for (int node : c.model.elements[e].node) seen[node] = 0;
+  const bool tangent = sink.wantsTangent();
   for (int e : c.elements) {
     for (int node : c.model.elements[e].node) {
       if (seen[node]) continue;
       seen[node] = 1;
       const NodeContact contact = contactAt(c, node);
       if (!contact.touching) continue;
-      Vector6d r = Vector6d::Zero();
-      r.head<3>() = -contact.force;  // the residual carries -F_ext
-      Matrix6d K = Matrix6d::Zero();
-      K.topLeftCorner<3, 3>() = -contact.dForce;
-      sink.addNode(node, r, sink.wantsTangent() ? &K : nullptr);
+      Vector6d r;
+      r << -contact.force, 0, 0, 0;  // the residual carries -F_ext
+      if (tangent) {
+        Matrix6d K = Matrix6d::Zero();
+        K.topLeftCorner<3, 3>() = -contact.dForce;
+        sink.addNode(node, r, &K);
+      } else {
+        sink.addNode(node, r, nullptr);
+      }
       sink.addRoundOff(node, 10 * 2.2e-16 * penalty_ * c.configuration.position[node].norm());
     }
   }
