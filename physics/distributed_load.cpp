@@ -1,5 +1,7 @@
 #include "distributed_load.h"
 
+#include "vector3.h"
+
 namespace pipelay {
 
 void addUniformLineLoad(const EvaluationContext& c, int e, const Eigen::Vector3d& q,
@@ -19,8 +21,8 @@ void addUniformLineLoad(const EvaluationContext& c, int e, const Eigen::Vector3d
     return;
   }
   // d(e1 x q) = -~q de1,  de1 = (I - e1 e1^T)/L (du2 - du1); residual moment at node 1 is -m e1 x q.
-  const Eigen::Matrix3d qx = skew(q);
-  const Eigen::Matrix3d dM = m * qx * (Eigen::Matrix3d::Identity() - e1 * e1.transpose()) / L;
+  // ~q (I - e1 e1^T) = ~q - (q x e1) e1^T: an outer product instead of a 3x3 matrix product.
+  const Eigen::Matrix3d dM = (m / L) * (skew(q) - cross3(q, e1) * e1.transpose());
   Matrix12d K = Matrix12d::Zero();
   K.block<3, 3>(3, 0) = -dM;
   K.block<3, 3>(3, 6) = dM;

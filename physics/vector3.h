@@ -23,4 +23,12 @@ inline Eigen::Matrix3d crossColumns(const Eigen::Vector3d& v, const Eigen::Matri
   return r;
 }
 
+// q * UnitX, the first column of the triad of a unit quaternion (a pipe's axis), as Eigen's
+// q * v computes it (v + w uv + vec x uv, uv = 2 vec x v) with the products of v's zeros left out.
+inline Eigen::Vector3d firstAxis(const Eigen::Quaterniond& q) {
+  const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
+  const double uv1 = z + z, uv2 = -(y + y);  // uv = (0, 2 z, -2 y)
+  return {1.0 + (y * uv2 - z * uv1), w * uv1 - x * uv2, w * uv2 + x * uv1};
+}
+
 }  // namespace pipelay

@@ -180,14 +180,20 @@ Buoyancy::Buoyancy(const ModuleParameters& p, const Model& model)
 
 void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   const Environment& env = c.environment;
+  const bool tangent = sink.wantsTangent();
+  int section = -1;  // q_b's section: the elements of a line share one
+  double qb = 0;
   for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
-    const PipeSection& s = c.model.sections[element.section];
-    const double qb = c.loadFactor * env.gravity *
-                      (s.outerArea() * env.waterDensity - s.innerArea() * s.contentsDensity);
+    if (element.section != section) {
+      section = element.section;
+      const PipeSection& s = c.model.sections[section];
+      qb = c.loadFactor * env.gravity *
+           (s.outerArea() * env.waterDensity - s.innerArea() * s.contentsDensity);
+    }
     const int a = element.node[0], b = element.node[1];
-    const Eigen::Vector3d axisA = c.configuration.rotation[a] * Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d axisB = c.configuration.rotation[b] * Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d axisA = firstAxis(c.configuration.rotation[a]);
+    const Eigen::Vector3d axisB = firstAxis(c.configuration.rotation[b]);
     // The surface over the element's middle: the wave's when the scene has waves (the pressure
     // is hydrostatic below it; the wave's dynamic pressure is Morison's Froude-Krylov term).
     const Eigen::Vector3d middle = 0.5 * (c.configuration.position[a] + c.configuration.position[b]);
@@ -195,12 +201,12 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
     // The residual carries -F_ext. The force and its derivative are linear in q_b, every term a
     // product with it: the force of -q_b is -F_ext and its derivative, exactly (negating a factor
     // commutes with rounding).
-    Matrix12d tangent;
+    Matrix12d K;
     const Vector12d residual = elementBuoyancy(
         c.configuration.position[a], c.configuration.position[b], axisA, axisB, -qb, surface,
-        lineStart_[a] != 0, lineEnd_[b] != 0, options_, sink.wantsTangent() ? &tangent : nullptr,
+        lineStart_[a] != 0, lineEnd_[b] != 0, options_, tangent ? &K : nullptr,
         element.restLength);
-    sink.addPair(a, b, residual, sink.wantsTangent() ? &tangent : nullptr);
+    sink.addPair(a, b, residual, tangent ? &K : nullptr);
   }
 }
 

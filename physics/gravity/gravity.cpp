@@ -5,9 +5,14 @@
 namespace pipelay {
 
 void Gravity::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
+  int section = -1;  // q's section: the elements of a line share one
+  Eigen::Vector3d q;
   for (int e : c.elements) {
-    const PipeSection& section = c.model.sections[c.model.elements[e].section];
-    const Eigen::Vector3d q(0, 0, -c.loadFactor * section.totalMassPerLength() * c.environment.gravity);
+    const int s = c.model.elements[e].section;
+    if (s != section) {
+      section = s;
+      q = {0, 0, -c.loadFactor * c.model.sections[s].totalMassPerLength() * c.environment.gravity};
+    }
     addUniformLineLoad(c, e, q, sink);
   }
 }
