@@ -122,16 +122,16 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
     }
     return water[node];
   };
+  MorisonCoefficients k;
+  k.waterDensity = c.environment.waterDensity;
+  k.dragNormal = dragNormal_;
+  k.addedMass = addedMass_;
+  k.dragTangential = dragTangential_;
   for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
     const int a = element.node[0], b = element.node[1];
     const Eigen::Vector3d &x1 = c.configuration.position[a], &x2 = c.configuration.position[b];
-    MorisonCoefficients k;
-    k.waterDensity = c.environment.waterDensity;
     k.diameter = diameterOverride_ > 0 ? diameterOverride_ : c.model.sections[element.section].outerDiameter;
-    k.dragNormal = dragNormal_;
-    k.addedMass = addedMass_;
-    k.dragTangential = dragTangential_;
     // The water surface over the element's middle: the wave's, or still water.
     const Eigen::Vector3d middle = 0.5 * (x1 + x2);
     const double surface = surfaceOverElement(c, e, middle);
