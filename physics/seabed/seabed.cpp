@@ -178,8 +178,8 @@ NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
 }
 
 void Seabed::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
-  // Each node of the elements in play once. Per thread and kept from call to call, only this
-  // call's nodes cleared: allocating it was a fifth of the module's cost.
+  // Each node of the elements in play once. The marks are per thread and kept from call to call,
+  // only this call's nodes cleared, as in the hydrodynamics module: no allocation per evaluation.
   thread_local std::vector<char> seen;
   seen.resize(c.model.nodeCount());
   for (int e : c.elements)
