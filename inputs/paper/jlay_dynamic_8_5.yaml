@@ -19,16 +19,17 @@
 #    bounced too; see README, "Contact in time steps".)
 #  - mobilisation_distance 0.02 m: with the paper's stick stiffness mu * penalty (5e7 N/m per node)
 #    Newton cycles between the two slip directions (physics/seabed/seabed.h): 7 iterations per step
-#    and backtracking; with 20 mm, 2.9 per step.
+#    and backtracking; with 20 mm, 2.4 per step (full Newton).
 # history.csv of 04_lay holds the top tension, touchdown and the displacements of nodes 3, 7, 10
 # and 19 (the paper's A-D: on the seabed, just above it, ~10 m above it, near the surface).
 #
-# What pipelay gives (2-core EPYC sandbox, Release): 1800 steps, 2.4 Newton iterations per step
-# (paper: 2-3), 0.44 s for the whole run (paper: about 18 s); top tension 47.8-72.8 kN about the
-# static 59.9 kN; touchdown between nodes 6 and 7 (x = -119.2 / -109.2 m); node A (3) stays on the
-# seabed and slides sideways by steps of millimetres (stick-slip), node D (19) heaves 51-54 m above
-# its start. With the waves at 250 deg every lateral motion is the mirror image of 110 deg
-# (tests/jlay_dynamic_test.cpp); `tools/plot_history.py OUT/04_lay` draws the histories.
+# What pipelay gives (2-core EPYC sandbox, Release): 1800 steps, 1.7 Newton iterations per step,
+# 1.25 of them with a new tangent (full Newton: 2.4; paper: 2-3), 0.25 s for the whole run (paper:
+# about 18 s); top tension 47.8-72.8 kN about the static 59.9 kN; touchdown between nodes 6 and 7
+# (x = -119.2 / -109.2 m); node A (3) stays on the seabed and slides sideways by steps of
+# millimetres (stick-slip), node D (19) heaves 51-54 m above its start. With the waves at 250 deg
+# every lateral motion is the mirror image of 110 deg (tests/jlay_dynamic_test.cpp);
+# `tools/plot_history.py OUT/04_lay` draws the histories.
 # The paper gives these as plots only (Figures 14-20) and not its vessel, friction or Morison data,
 # so the comparison is qualitative: same event sequence, magnitudes of the same order.
 #
