@@ -2,6 +2,10 @@
 """Speed of the paper's dynamic J-lay (inputs/paper/jlay_dynamic_8_5.yaml) and its cost per element.
 
     python3 tools/benchmarks/dynamic_lay_benchmark.py [--pipelay build/pipelay] [--elements 20 200 2000]
+                                                      [--scene VARIANT.yaml]
+
+--scene takes a variant of the scene instead (another solver setting, say, or an older binary's own
+copy of the scene to compare with).
 
 For each mesh the static stages are solved once; then the lay stage is run twice from the
 checkpoint they leave (`--restart ... --from-stage lay`), with lay stages of different length
