@@ -416,7 +416,6 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     // The values array stays put until the next initialize (the contract above): look it up once.
     values_ = matrix.getLocalMatrixHost().values.data();
     useBlockLu_ = blockLu_.usable() && blockLu_.factor(values_);
-    backwardStable_[0] = backwardStable_[1] = false;
     if (!useBlockLu_) factorBand();
   }
 
@@ -543,18 +542,10 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     };
     if (x != b) std::copy(b, b + n_, x);
     solve(x);
-    // Once a solve with these factors met the bound without refinement, they have no harmful
-    // growth and the later solves with them are left unchecked: they are modified Newton's steps
-    // with a reused tangent (NewtonSettings::modifiedNewton), approximations of Newton's anyway,
-    // and the check costs as much as the solve.
-    if (backwardStable_[transposed]) return true;
     double* r = residual_.data();
     for (int step = 0;; ++step) {
       const double omega = blockLu_.residual(values_, b, x, transposed, r);
-      if (omega <= kMaxBackwardError) {
-        backwardStable_[transposed] = step == 0;
-        return true;
-      }
+      if (omega <= kMaxBackwardError) return true;
       if (step == kMaxRefinements || !(omega < 1)) return false;  // omega >= 1: no solution
       solve(r);  // x <- x + A^-1 (b - A x)
       for (int k = 0; k < n_; ++k) x[k] += r[k];
@@ -632,9 +623,6 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   int n_ = 0;
   BlockTridiagonalLu blockLu_;
   mutable std::vector<double> residual_;  // scratch of the block-LU solution check
-  // Per direction (plain, transposed): a solve with the current factors met kMaxBackwardError
-  // without refinement.
-  mutable bool backwardStable_[2] = {false, false};
   // Which factorisation holds the current matrix. Mutable: a solve may switch to the band LU.
   mutable bool useBlockLu_ = false;
   // Band LU, set up lazily (for a chain it is never needed).
