@@ -177,9 +177,9 @@ const std::vector<KeyDoc>& solverKeys() {
       {"newton", "string, default \"full\", one of: full, modified",
        "\"full\": a new tangent in every iteration (quadratic convergence). \"modified\": after "
        "a step's first iteration the residual is evaluated alone and the last tangent is reused "
-       "while its steps contract to a tenth; the step also converges when the reused tangent's next "
-       "update meets relative_update_tolerance. Fewer tangents, each iteration cheaper; the "
-       "converged state meets the same tolerances."},
+       "while its steps contract to a tenth; a step also converges when the reused tangent's next "
+       "update, over 1 - its contraction, meets relative_update_tolerance (an estimate of the "
+       "iterate's error). Fewer tangents, each iteration cheaper. Applies to every stage."},
       {"relative_update_tolerance", "number, -, > 0, default 1e-8",
        "Convergence tolerance on the relative update |delta d| / |d|."},
       {"residual_tolerance", "number, N and N m, > 0, default 1e-6",

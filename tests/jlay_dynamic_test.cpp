@@ -92,8 +92,9 @@ TEST(JLayDynamic, HalfTheTimeStepKeepsThePipeOnTheSeabed) {
 }
 
 // The scene's modified Newton against full Newton over 30 s (300 steps): the same motion within
-// what the relative-update tolerance allows, 1e-8 of |d| (~300 m) per step, ~3 um, over 300 steps,
-// and fewer new tangents than time steps and a quarter.
+// what the relative-update tolerance allows, 1e-8 of |d| (~300 m) per step, ~3 um, over 300 steps
+// (1 mm; 0.5 mm asserted, three times what it is), and fewer new tangents than time steps and a
+// half.
 TEST(JLayDynamic, ModifiedNewtonFollowsFullNewtonWithFewerTangents) {
   const std::string text = replaced(fileText(kScene), "duration: 180", "duration: 30");
   const LayRun full = run(replaced(text, "newton: modified", "newton: full"));
@@ -104,7 +105,7 @@ TEST(JLayDynamic, ModifiedNewtonFollowsFullNewtonWithFewerTangents) {
   for (size_t k = 0; k < 300; ++k)
     for (size_t n = 0; n < full.states[k].position.size(); ++n)
       largest = std::max(largest, (full.states[k].position[n] - modified.states[k].position[n]).norm());
-  EXPECT_LT(largest, 1e-3);
+  EXPECT_LT(largest, 0.5e-3);  // 0.15 mm, early in the sea's ramp
   EXPECT_GT(largest, 0.0);  // the two really are different solvers
   auto tangents = [](const LayRun& r) {
     int count = 0;

@@ -412,6 +412,44 @@ TEST(ResultWriter, HistoryColumnsThatComeAndGoStayInTheirColumns) {
             "0.4,,5.5,\n");
 }
 
+// The rows are formatted on the background thread a batch at a time: across batches (and a
+// column that comes in the middle of one) every row keeps its place and its columns.
+TEST(ResultWriter, RowsOfManyStepsKeepTheirOrderAcrossBatches) {
+  TempDir temp("pipelay_result_writer");
+  StageWriter writer(temp.path().string(), 0, "lay", OutputSpec{});
+  const int steps = 150;  // two whole batches of 64 and part of a third
+  writer.setHistoryColumns({"a"});
+  for (int s = 1; s <= steps; ++s) {
+    writer.recordStep(makeStep(s, s / 8.0, true, 1 + s % 3));
+    if (s == 100) writer.setHistoryColumns({"b", "a"});  // in the second batch
+    if (s < 100)
+      writer.recordHistory(s, {s / 3.0});
+    else
+      writer.recordHistory(s, {-s / 7.0, s / 3.0});
+  }
+  writer.finish();
+  const fs::path stage = temp.path() / "01_lay";
+  const Csv history = readCsv(stage / "history.csv");
+  ASSERT_EQ(history.rows.size(), static_cast<size_t>(steps));
+  for (int s = 1; s <= steps; ++s) {
+    EXPECT_EQ(history.number(s - 1, "time_s"), s);
+    EXPECT_EQ(history.number(s - 1, "a"), s / 3.0);
+    if (s < 100)
+      EXPECT_EQ(history.rows[s - 1][history.column("b")], "");
+    else
+      EXPECT_EQ(history.number(s - 1, "b"), -s / 7.0);
+  }
+  const Csv convergence = readCsv(stage / "convergence.csv");
+  size_t row = 0;
+  for (int s = 1; s <= steps; ++s)
+    for (int i = 0; i <= 1 + s % 3; ++i, ++row) {
+      ASSERT_LT(row, convergence.rows.size());
+      EXPECT_EQ(convergence.number(row, "step"), s);
+      EXPECT_EQ(convergence.number(row, "iteration"), i);
+    }
+  EXPECT_EQ(row, convergence.rows.size());
+}
+
 TEST(ResultWriter, MismatchedElementColumnIsRejected) {
   TempDir temp("pipelay_result_writer");
   Fixture f;

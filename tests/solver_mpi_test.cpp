@@ -26,31 +26,37 @@ std::vector<double> serialReference(int nodes, double scale) {
 
 class Parallel : public ::testing::TestWithParam<std::string> {};
 
+// Full and modified Newton (whose reused tangent's steps go through GMRES and its preconditioner
+// without a new setup).
 TEST_P(Parallel, MatchesSerialDenseNewton) {
   ASSERT_GE(mpiSize(), 2) << "run under mpirun -np 2";
   for (int nodes : {21, 60}) {
     for (double scale : {1.0, 10.0}) {
-      ChainProblem problem(nodes, mpiRank(), mpiSize());
-      problem.setLoadScale(scale);
-      NewtonSettings s;
-      s.linearSolver = GetParam();
-      s.relativeUpdateTolerance = 1e-12;
-      s.residualTolerance = 1e-9;
-      NewtonSolver solver(problem, s);
-      EXPECT_EQ(solver.linearSolverName(), "gmres");
-      std::vector<double> x(6 * problem.graph().ownedCount(), 0.0);
-      const SolveReport report = solver.solve(x);
-      ASSERT_TRUE(report.converged) << report.failure;
-      const std::vector<double> all = allGather(x);
-      const std::vector<double> expected = serialReference(nodes, scale);
-      ASSERT_EQ(all.size(), expected.size());
-      double d = 0, n = 0;
-      for (size_t i = 0; i < all.size(); ++i) {
-        d += (all[i] - expected[i]) * (all[i] - expected[i]);
-        n += expected[i] * expected[i];
+      for (bool modified : {false, true}) {
+        ChainProblem problem(nodes, mpiRank(), mpiSize());
+        problem.setLoadScale(scale);
+        NewtonSettings s;
+        s.linearSolver = GetParam();
+        s.relativeUpdateTolerance = 1e-12;
+        s.residualTolerance = 1e-9;
+        s.modifiedNewton = modified;
+        NewtonSolver solver(problem, s);
+        EXPECT_EQ(solver.linearSolverName(), "gmres");
+        std::vector<double> x(6 * problem.graph().ownedCount(), 0.0);
+        const SolveReport report = solver.solve(x);
+        ASSERT_TRUE(report.converged) << report.failure;
+        const std::vector<double> all = allGather(x);
+        const std::vector<double> expected = serialReference(nodes, scale);
+        ASSERT_EQ(all.size(), expected.size());
+        double d = 0, n = 0;
+        for (size_t i = 0; i < all.size(); ++i) {
+          d += (all[i] - expected[i]) * (all[i] - expected[i]);
+          n += expected[i] * expected[i];
+        }
+        EXPECT_LT(std::sqrt(d / n), 1e-10) << nodes << " nodes, load " << scale
+                                           << (modified ? ", modified Newton" : "");
+        EXPECT_GE(report.iterations.size(), modified ? 1u : 2u);
       }
-      EXPECT_LT(std::sqrt(d / n), 1e-10) << nodes << " nodes, load " << scale;
-      EXPECT_GE(report.iterations.size(), 2u);
     }
   }
 }

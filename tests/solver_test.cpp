@@ -207,8 +207,9 @@ TEST_P(EachLinearSolver, QuadraticConvergence) {
 // Modified Newton (NewtonSettings::modifiedNewton) on a strongly nonlinear problem: new tangents
 // while the reused one's steps do not contract (far from the solution), reused ones near it, and
 // convergence, on the last step or on the reused tangent's next one, to the reference within the
-// tolerance. That next step estimates the iterate's error: with contraction theta <= 0.1 the error
-// is at most |step| / (1 - theta), so 1.2 times the tolerance bounds it (relative to |x|, ~1).
+// tolerance. That next step over 1 - theta, theta its contraction, bounds the iterate's error (as
+// the convergence test takes it); 1.2 times the tolerance leaves room for the reference's own
+// round-off and for |x|, against which the tolerance is relative, being ~1.
 TEST_P(EachLinearSolver, ModifiedNewtonMeetsTheToleranceWithFewerTangents) {
   const int nodes = 21;
   const double tolerance = 1e-10;
@@ -224,7 +225,8 @@ TEST_P(EachLinearSolver, ModifiedNewtonMeetsTheToleranceWithFewerTangents) {
     return x;
   };
   SolveReport full, modified;
-  const std::vector<double> xFull = solve(false, full), x = solve(true, modified);
+  solve(false, full);
+  const std::vector<double> x = solve(true, modified);
   ASSERT_TRUE(full.converged) << full.failure;
   ASSERT_TRUE(modified.converged) << modified.failure;
   ChainProblem reference(nodes, 0, 1);
@@ -244,7 +246,7 @@ TEST_P(EachLinearSolver, ModifiedNewtonMeetsTheToleranceWithFewerTangents) {
   const NewtonIteration& last = modified.iterations.back();
   EXPECT_TRUE(last.relativeUpdate <= tolerance || last.reusedTangentUpdate <= tolerance)
       << last.relativeUpdate << ", " << last.reusedTangentUpdate;
-  EXPECT_TRUE(std::isfinite(last.reusedTangentUpdate));  // checked at every iterate after the first
+  EXPECT_TRUE(std::isfinite(last.reusedTangentUpdate));  // checked where the factors fit
 }
 
 INSTANTIATE_TEST_SUITE_P(SolverLayer, EachLinearSolver,

@@ -61,10 +61,11 @@ modules:
   vessel: {reference: [0, 0, 10], heading: 0, length: 140, beam: 30, draught: 8, kg: 10}
   hydrodynamics: {drag_coefficient: 1.0, added_mass_coefficient: 1.0}
 solver:
-  # Modified Newton: a time step's first iteration evaluates the tangent; later ones reuse it while
-  # its steps contract, and a step converges when the reused tangent's next update meets the
-  # tolerance (README, "Newton"). 0.6 tangents per step fewer than full Newton; the histories differ
-  # from full Newton's by less than the tolerance's own effect (tools/dynamic_error_study.py).
+  # Modified Newton, in every stage: a step's first iteration evaluates the tangent; later ones
+  # reuse it while its steps contract, and a step converges when the reused tangent's next update
+  # tells an error within the tolerance (README, "Newton"). 1.25 tangents per time step instead of
+  # full Newton's 2.38; the histories differ from full Newton's by about what the tolerance itself
+  # allows (tools/dynamic_error_study.py --studies newton).
   newton: modified
 stages:
   - name: settle

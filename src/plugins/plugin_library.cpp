@@ -15,10 +15,10 @@ namespace {
 // Whether `inner` is `outer` or inside it, symbolic links resolved (/proc/self/exe gives the
 // program's resolved path; the build folder is the path CMake was given).
 bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
-  std::error_code error;
-  const std::filesystem::path a = std::filesystem::weakly_canonical(inner, error);
-  const std::filesystem::path b = std::filesystem::weakly_canonical(outer, error);
-  if (error) return false;
+  std::error_code innerError, outerError;
+  const std::filesystem::path a = std::filesystem::weakly_canonical(inner, innerError);
+  const std::filesystem::path b = std::filesystem::weakly_canonical(outer, outerError);
+  if (innerError || outerError) return false;
   const std::filesystem::path relative = a.lexically_relative(b);
   return !relative.empty() && *relative.begin() != "..";
 }
@@ -50,15 +50,16 @@ std::vector<std::filesystem::path> pluginFolders(const std::filesystem::path& pr
 std::string pluginPath(const std::string& library) {
   std::error_code error;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error)
-    throw std::runtime_error("cannot find the plugin " + library + ": /proc/self/exe: " + error.message());
+  // Without /proc (a sandbox), where the program is is unknown: the build folder alone.
+  const std::vector<std::filesystem::path> search =
+      error ? std::vector<std::filesystem::path>{PIPELAY_PLUGIN_DIR} : pluginFolders(self, PIPELAY_PLUGIN_DIR);
   std::string folders;
-  for (const std::filesystem::path& folder : pluginFolders(self, PIPELAY_PLUGIN_DIR)) {
+  for (const std::filesystem::path& folder : search) {
     const std::filesystem::path path = folder / library;
     if (std::filesystem::exists(path)) return path.string();
     folders += (folders.empty() ? "" : " or ") + folder.string();
   }
-  const bool copied = !within(self, PIPELAY_PLUGIN_DIR);
+  const bool copied = !error && !within(self, PIPELAY_PLUGIN_DIR);
   throw std::runtime_error("cannot find the plugin " + library + " in " + folders +
                            (copied ? " (a pipelay outside its build folder " PIPELAY_PLUGIN_DIR
                                      " takes the plugins beside it: copy that build's "

@@ -100,9 +100,10 @@ struct NewtonSettings {
   // Modified Newton: after a solve's first iteration the residual is evaluated alone, and the last
   // factored tangent solves for the next step. That step is taken while it contracts (at most a
   // tenth of the step before it), else a new tangent is evaluated and factored there. The solve
-  // converges as in full Newton, or when the reused tangent's step from the current iterate meets
-  // the relative-update tolerance and |R| its limit: it estimates the error of that iterate as
-  // Newton's next step would, without the tangent that step needs.
+  // converges as in full Newton, or when |R| meets its limit and the reused tangent's step from the
+  // current iterate, over 1 - its contraction theta (|step| / |step before|), meets the
+  // relative-update tolerance: that bounds the iterate's error as Newton's next step would tell it,
+  // without the tangent that step needs.
   bool modifiedNewton = false;
 };
 

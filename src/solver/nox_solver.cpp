@@ -376,12 +376,29 @@ class TimedGroup : public NOX::Thyra::Group {
     modified_ = modified;
     factored_ = false;
     reusedStepHere_ = takeReusedStep_ = false;
+    lastStepNewTangent_ = true;
   }
   // At the current iterate (after computeF): epsilon of the reused tangent's step from it, NaN
   // when there is none.
   double reusedTangentUpdate() const {
     return reusedStepHere_ ? reusedEpsilon_ : std::numeric_limits<double>::quiet_NaN();
   }
+  // The iterate's error that step tells, as a relative update: its epsilon / (1 - theta), theta =
+  // |step| / |step before|, the contraction of the reused tangent's iteration (the error of a
+  // contraction is at most its next step over 1 - theta); infinite where it does not contract, NaN
+  // when there is no such step.
+  double reusedTangentError() const {
+    if (!reusedStepHere_) return std::numeric_limits<double>::quiet_NaN();
+    if (reusedNorm_ == 0) return 0.0;
+    const double theta = reusedNorm_ / lastStepNorm_;
+    return theta < 1 ? reusedEpsilon_ / (1 - theta) : std::numeric_limits<double>::infinity();
+  }
+  // Whatever moved x also makes the reused tangent's step at the old iterate stale.
+  void setX(const NOX::Abstract::Vector& y) override {
+    reusedStepHere_ = takeReusedStep_ = false;
+    NOX::Thyra::Group::setX(y);
+  }
+  using NOX::Thyra::Group::setX;
   // Whether the step into the current iterate solved with a tangent evaluated for it.
   bool lastStepNewTangent() const { return lastStepNewTangent_; }
 
@@ -397,12 +414,14 @@ class TimedGroup : public NOX::Thyra::Group {
     const auto start = Clock::now();
     auto status = NOX::Thyra::Group::computeNewton(p);
     *seconds_ += secondsSince(start);
+    // Also when the linear solve fell short: NOX may take the step all the same (it rescues bad
+    // Newton solves), only not reuse its factors.
+    lastStepNewTangent_ = true;
+    const NOX::Abstract::Vector& dx = getNewton();
+    lastStepNorm_ = combinationNorm({{1.0, &dx}});
     if (status == NOX::Abstract::Group::Ok) {
       factored_ = true;
       factoredAt_ = problemModel_->jacobianWrites();
-      lastStepNewTangent_ = true;
-      const NOX::Abstract::Vector& dx = getNewton();
-      lastStepNorm_ = combinationNorm({{1.0, &dx}});
       if (relativeUpdate(lastStepNorm_, dx) <= updateTolerance_) problemModel_->residualOnlyNext();
     }
     return status;
@@ -469,6 +488,7 @@ class TimedGroup : public NOX::Thyra::Group {
   RCP<NOX::Abstract::Group> clone(NOX::CopyType type) const override {
     return rcp(new TimedGroup(*this, type));
   }
+  TimedGroup& operator=(const TimedGroup&) = delete;  // NOX assigns through the one below
   NOX::Abstract::Group& operator=(const NOX::Abstract::Group& source) override {
     normFKnown_ = false;
     const auto* timed = solver_detail::castTo<const TimedGroup>(&source);
@@ -528,10 +548,16 @@ class TimedGroup : public NOX::Thyra::Group {
     criteria.solveMeasureType = ::Thyra::SolveMeasureType(::Thyra::SOLVE_MEASURE_NORM_RESIDUAL,
                                                           ::Thyra::SOLVE_MEASURE_NORM_INIT_RESIDUAL);
     const auto start = Clock::now();
-    ::Thyra::solve<double>(*shared_jacobian_->getObject(), ::Thyra::NOTRANS,
-                           f_vec_->getThyraVector(), reusedStep_->getThyraRCPVector().ptr(),
-                           Teuchos::constPtr(criteria));
+    const ::Thyra::SolveStatus<double> status = ::Thyra::solve<double>(
+        *shared_jacobian_->getObject(), ::Thyra::NOTRANS, f_vec_->getThyraVector(),
+        reusedStep_->getThyraRCPVector().ptr(), Teuchos::constPtr(criteria));
     *seconds_ += secondsSince(start);
+    if (status.solveStatus != ::Thyra::SOLVE_STATUS_CONVERGED) {
+      // An iterative solve that fell short gives a step too short to judge convergence by, or to
+      // take: a new tangent, then.
+      reusedStepHere_ = takeReusedStep_ = false;
+      return;
+    }
     for (size_t i = 0; i < n; ++i) step[i] = -step[i];
     reusedNorm_ = combinationNorm({{1.0, reusedStep_.get()}});
     reusedEpsilon_ = relativeUpdate(reusedNorm_, *reusedStep_);
@@ -624,8 +650,9 @@ class ScaledResidualTest : public NOX::StatusTest::Generic {
   NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
 };
 
-// Modified Newton's convergence (NewtonSettings::modifiedNewton): the reused tangent's step from
-// the current iterate meets the relative-update tolerance, and |F| its limit.
+// Modified Newton's convergence (NewtonSettings::modifiedNewton): the iterate's error that the
+// reused tangent's step from it tells (TimedGroup::reusedTangentError) meets the relative-update
+// tolerance, and |F| its limit.
 class ReusedTangentTest : public NOX::StatusTest::Generic {
  public:
   ReusedTangentTest(double tolerance, double residualTolerance, const ProblemModel& model)
@@ -633,16 +660,17 @@ class ReusedTangentTest : public NOX::StatusTest::Generic {
   NOX::StatusTest::StatusType checkStatus(const NOX::Solver::Generic& solver,
                                           NOX::StatusTest::CheckType) override {
     const auto& group = solver_detail::castTo<const TimedGroup>(solver.getSolutionGroup());
-    const double epsilon = group.reusedTangentUpdate();  // NaN when there is no such step
+    const double error = group.reusedTangentError();  // NaN when there is no such step
     const bool residual = group.getNormF() <= model_.residualLimit(residualTolerance_);
-    status_ = epsilon <= tolerance_ && residual ? NOX::StatusTest::Converged
+    status_ = error <= tolerance_ && residual ? NOX::StatusTest::Converged
                   : NOX::StatusTest::Unconverged;
     return status_;
   }
   NOX::StatusTest::StatusType getStatus() const override { return status_; }
   std::ostream& print(std::ostream& os, int indent) const override {
     for (int i = 0; i < indent; ++i) os << ' ';
-    os << status_ << "Reused tangent's relative update < " << tolerance_ << " and |F| converged\n";
+    os << status_ << "Reused tangent's relative update / (1 - contraction) < " << tolerance_
+       << " and |F| converged\n";
     return os;
   }
 
