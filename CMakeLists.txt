@@ -60,8 +60,10 @@ target_compile_options(pipelay_core PRIVATE ${PIPELAY_WARNINGS})
 set_source_files_properties(physics/waves/wave_field.cpp physics/vessel/vessel_motion.cpp
                             PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-fvect-cost-model=dynamic")
 # The element loops and the assembly run at every Newton iteration: -O3 unrolls and inlines their
-# fixed-size Eigen products, which -O2 leaves as loops and calls.
-target_compile_options(pipelay_core PRIVATE -O3)
+# fixed-size Eigen products, which -O2 leaves as loops and calls. Nothing reads errno after a math
+# function: without it sqrt is one instruction, not a call on the error path (the same results,
+# 0.7 % of a J-lay time step).
+target_compile_options(pipelay_core PRIVATE -O3 -fno-math-errno)
 
 # Plugins (src/plugins/plugin_library.h): parts built as shared libraries of their own, loaded when
 # first needed, from the program's folder or else (for the programs inside it) this build folder.
