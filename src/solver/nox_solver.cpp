@@ -404,8 +404,7 @@ class TimedGroup : public NOX::Thyra::Group {
 
   NOX::Abstract::Group::ReturnType computeNewton(Teuchos::ParameterList& p) override {
     if (takeReusedStep_) {  // the step computeF found, taken as the Newton direction
-      const OwnedValues step = ownedValues(static_cast<const NOX::Abstract::Vector&>(*reusedStep_));
-      std::copy(step.data, step.data + step.size, ownedValues(*newton_vec_));
+      copyValues(*reusedStep_, *newton_vec_);
       is_valid_newton_dir_ = true;
       lastStepNorm_ = reusedNorm_;
       lastStepNewTangent_ = false;
@@ -650,33 +649,28 @@ class ScaledResidualTest : public NOX::StatusTest::Generic {
   NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
 };
 
-// Modified Newton's convergence (NewtonSettings::modifiedNewton): the iterate's error that the
-// reused tangent's step from it tells (TimedGroup::reusedTangentError) meets the relative-update
-// tolerance, and |F| its limit.
+// Modified Newton's alternative to RelativeUpdateTest (NewtonSettings::modifiedNewton): the
+// iterate's error that the reused tangent's step from it tells (TimedGroup::reusedTangentError)
+// meets the relative-update tolerance.
 class ReusedTangentTest : public NOX::StatusTest::Generic {
  public:
-  ReusedTangentTest(double tolerance, double residualTolerance, const ProblemModel& model)
-      : tolerance_(tolerance), residualTolerance_(residualTolerance), model_(model) {}
+  explicit ReusedTangentTest(double tolerance) : tolerance_(tolerance) {}
   NOX::StatusTest::StatusType checkStatus(const NOX::Solver::Generic& solver,
                                           NOX::StatusTest::CheckType) override {
     const auto& group = solver_detail::castTo<const TimedGroup>(solver.getSolutionGroup());
     const double error = group.reusedTangentError();  // NaN when there is no such step
-    const bool residual = group.getNormF() <= model_.residualLimit(residualTolerance_);
-    status_ = error <= tolerance_ && residual ? NOX::StatusTest::Converged
-                  : NOX::StatusTest::Unconverged;
+    status_ = error <= tolerance_ ? NOX::StatusTest::Converged : NOX::StatusTest::Unconverged;
     return status_;
   }
   NOX::StatusTest::StatusType getStatus() const override { return status_; }
   std::ostream& print(std::ostream& os, int indent) const override {
     for (int i = 0; i < indent; ++i) os << ' ';
-    os << status_ << "Reused tangent's relative update / (1 - contraction) < " << tolerance_
-       << " and |F| converged\n";
+    os << status_ << "Reused tangent's relative update / (1 - contraction) < " << tolerance_ << "\n";
     return os;
   }
 
  private:
-  double tolerance_, residualTolerance_;
-  const ProblemModel& model_;
+  double tolerance_;
   NOX::StatusTest::StatusType status_ = NOX::StatusTest::Unevaluated;
 };
 
@@ -864,14 +858,14 @@ struct NewtonSolver::Impl {
                                settings.relativeUpdateTolerance, start));
     updateTest = rcp(new RelativeUpdateTest(settings.relativeUpdateTolerance, start));
     normFTest = rcp(new ScaledResidualTest(settings.residualTolerance, *model));
-    auto newtonConverged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND));
-    newtonConverged->addStatusTest(updateTest);
-    newtonConverged->addStatusTest(normFTest);
-    // Either the last step met the tolerances, or (modified Newton) the reused tangent's next one.
-    auto converged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR));
-    converged->addStatusTest(newtonConverged);
-    converged->addStatusTest(rcp(new ReusedTangentTest(settings.relativeUpdateTolerance,
-                                                       settings.residualTolerance, *model)));
+    // |F| within its limit, and the relative update within its tolerance: the last step's or
+    // (modified Newton) the reused tangent's next one's.
+    auto update = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR));
+    update->addStatusTest(updateTest);
+    update->addStatusTest(rcp(new ReusedTangentTest(settings.relativeUpdateTolerance)));
+    auto converged = rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND));
+    converged->addStatusTest(update);
+    converged->addStatusTest(normFTest);
     finiteTest = rcp(new NOX::StatusTest::FiniteValue);
     maxItersTest = rcp(new NOX::StatusTest::MaxIters(settings.maxIterations));
     divergenceTest = rcp(new RelativeDivergenceTest(1e12));
