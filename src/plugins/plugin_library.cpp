@@ -40,10 +40,8 @@ Plugin& pluginEntry(const std::string& library) {
 std::vector<std::filesystem::path> pluginFolders(const std::filesystem::path& program,
                                                  const std::filesystem::path& build) {
   std::vector<std::filesystem::path> folders{program.parent_path()};
-  std::error_code error;
-  const bool same = std::filesystem::weakly_canonical(folders.front(), error) ==
-                    std::filesystem::weakly_canonical(build, error);
-  if (within(program, build) && !same) folders.push_back(build);
+  // Inside the build folder, and not in it directly (the folder already listed).
+  if (within(program, build) && !within(build, folders.front())) folders.push_back(build);
   return folders;
 }
 
