@@ -18,25 +18,37 @@ find_package(Threads REQUIRED)
 find_package(Trilinos 13.2 REQUIRED COMPONENTS NOX Belos Tpetra Stratimikos Thyra
              ThyraTpetraAdapters Ifpack2 Amesos2 Teuchos)
 
-# Wider vectors where the build machine has them: x86-64-v3 (AVX2, FMA) cuts the instructions of a
-# J-lay time step by a fifth (Eigen's fixed-size products, the sea's component loops, the LU). The
-# code is built on the machine that runs it (tools/setup.sh); on a processor without all of
-# x86-64-v3 (AVX2, FMA, BMI2, ...) the check fails and the build stays generic x86-64. Not -march=native: valgrind (callgrind, the way the costs in
-# README are measured) cannot run AVX-512.
-option(PIPELAY_X86_64_V3 "Build for x86-64-v3 (AVX2, FMA) when the build machine supports it" ON)
-if(PIPELAY_X86_64_V3)
-  include(CheckCXXSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
-  check_cxx_source_runs([[
-    int main() {
-      __builtin_cpu_init();
-      return __builtin_cpu_supports("x86-64-v3") ? 0 : 1;
-    }]] PIPELAY_HAS_X86_64_V3)
-  unset(CMAKE_REQUIRED_FLAGS)
-  if(PIPELAY_HAS_X86_64_V3)
-    add_compile_options(-march=x86-64-v3)
+# Wider vectors where the build machine has them. The code is built on the machine that runs it
+# (tools/setup.sh), so it takes the widest of these levels that this processor supports:
+#  - x86-64-v4 (AVX-512): 7 % less time per J-lay time step than v3 on the EPYC sandbox;
+#  - x86-64-v3 (AVX2, FMA): a fifth fewer instructions per time step than generic x86-64 (Eigen's
+#    fixed-size products, the sea's component loops, the LU);
+#  - else generic x86-64.
+# PIPELAY_X86_64_LEVEL caps the level: 3 for callgrind (valgrind cannot run AVX-512; the costs in
+# README are counted on such a build), 0 for a generic build.
+set(PIPELAY_X86_64_LEVEL 4 CACHE STRING "Highest x86-64 microarchitecture level to build for (0, 3 or 4), when the build machine supports it")
+include(CheckCXXSourceRuns)
+foreach(level 4 3)
+  if(PIPELAY_X86_64_LEVEL GREATER_EQUAL ${level})
+    set(CMAKE_REQUIRED_FLAGS -march=x86-64-v${level})
+    check_cxx_source_runs("
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports(\"x86-64-v${level}\") ? 0 : 1;
+      }" PIPELAY_HAS_X86_64_V${level})
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(PIPELAY_HAS_X86_64_V${level})
+      add_compile_options(-march=x86-64-v${level})
+      # GCC 12.0-12.2 (Debian 12's) warns about the deliberately undefined operands inside its own
+      # AVX-512 intrinsics, hundreds of times through Eigen (GCC bug 105593, fixed in 12.3).
+      if(level EQUAL 4 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
+         CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+        add_compile_options(-Wno-uninitialized -Wno-maybe-uninitialized)
+      endif()
+      break()
+    endif()
   endif()
-endif()
+endforeach()
 
 # Project code is warning-clean; third-party headers are SYSTEM so their warnings stay out.
 set(PIPELAY_WARNINGS -Wall -Wextra)
