@@ -444,42 +444,42 @@ VesselMotion::VesselMotion(const VesselPlacement& placement, const WaveField& wa
   arrays_.stride = stride;
   arrays_.frequency.assign(stride, 0.0);
   arrays_.phase0.assign(stride, 0.0);
-  for (std::vector<double>* v : {&arrays_.phase, &arrays_.amplitude, &arrays_.rateAmplitude,
-                                 &arrays_.accelerationAmplitude})
-    v->assign(6 * stride, 0.0);
+  arrays_.inPhase.assign(6 * stride, 0.0);
+  arrays_.quadrature.assign(6 * stride, 0.0);
   for (int i = 0; i < n; ++i) {
     const ComponentResponse& r = responses_[i];
     arrays_.frequency[i] = r.encounterFrequency;
     arrays_.phase0[i] = r.phase0;
     for (int j = 0; j < 6; ++j) {
-      const double a = r.amplitude[j], we = r.encounterFrequency;
-      arrays_.phase[j * stride + i] = r.phase[j];
-      arrays_.amplitude[j * stride + i] = a;
-      arrays_.rateAmplitude[j * stride + i] = a * we;
-      arrays_.accelerationAmplitude[j * stride + i] = a * we * we;
+      arrays_.inPhase[j * stride + i] = r.amplitude[j] * std::cos(r.phase[j]);
+      arrays_.quadrature[j * stride + i] = r.amplitude[j] * std::sin(r.phase[j]);
     }
   }
 }
 
 PIPELAY_SEA_KERNEL VesselDofs VesselMotion::dofs(double t) const {
-  // A phase per component and degree of freedom, their cosines and sines in one vectorised pass
-  // (libm's, one pair at a time, cost as much as a Newton iteration of the 20-element J-lay), in
-  // scratch arrays kept per thread (no allocation per call; const calls may run in parallel).
-  const int m = arrays_.stride, n = 6 * m;
+  // The cosine and sine of each component's phase in one vectorised pass (libm's, one pair at a
+  // time, cost as much as a Newton iteration of the 20-element J-lay), in scratch arrays kept per
+  // thread (no allocation per call; const calls may run in parallel). Per degree of freedom, with
+  // p = A cos(zeta), q = A sin(zeta) and c, s those of theta = w_e t + phase0:
+  //   xi = sum p c - q s,   xi' = -sum w_e (p s + q c),   xi'' = -sum w_e^2 (p c - q s).
+  const int m = arrays_.stride;
   thread_local std::vector<double> theta, c, s;
-  for (std::vector<double>* v : {&theta, &c, &s}) v->resize(n);
-  for (int j = 0; j < 6; ++j) {
-    for (int i = 0; i < m; ++i)
-      theta[j * m + i] = arrays_.frequency[i] * t + arrays_.phase0[i] + arrays_.phase[j * m + i];
-  }
-  sineCosine(theta.data(), n, c.data(), s.data());
+  for (std::vector<double>* v : {&theta, &c, &s}) v->resize(m);
+  for (int i = 0; i < m; ++i) theta[i] = arrays_.frequency[i] * t + arrays_.phase0[i];
+  sineCosine(theta.data(), m, c.data(), s.data());
   VesselDofs out;
   for (int j = 0; j < 6; ++j) {
     Quad value{}, rate{}, acceleration{};
-    for (int i = j * m; i < (j + 1) * m; i += kQuad) {
-      value += quadAt(arrays_.amplitude.data(), i) * quadAt(c.data(), i);
-      rate -= quadAt(arrays_.rateAmplitude.data(), i) * quadAt(s.data(), i);
-      acceleration -= quadAt(arrays_.accelerationAmplitude.data(), i) * quadAt(c.data(), i);
+    for (int i = 0; i < m; i += kQuad) {
+      const Quad p = quadAt(arrays_.inPhase.data(), j * m + i);
+      const Quad q = quadAt(arrays_.quadrature.data(), j * m + i);
+      const Quad cosine = quadAt(c.data(), i), sine = quadAt(s.data(), i);
+      const Quad w = quadAt(arrays_.frequency.data(), i);
+      const Quad inPhase = p * cosine - q * sine;
+      value += inPhase;
+      rate -= w * (p * sine + q * cosine);
+      acceleration -= (w * w) * inPhase;
     }
     out.value[j] = total(value);
     out.rate[j] = total(rate);

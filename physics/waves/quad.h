@@ -11,8 +11,8 @@
 // x86-64-v3 (AVX2, FMA), and the dynamic loader picks the clone the processor runs, once per
 // process (target_clones, an ifunc), so the binary still runs on any x86-64. The x86-64-v3 clone
 // fuses a * b + c into one rounding, so its results differ from the baseline's in the last bits.
-// AVX-512 is left out: valgrind, which the tests sometimes run under, does not implement it. A
-// build for x86-64-v3 as a whole (CMakeLists.txt, PIPELAY_X86_64_V3) needs no second clone.
+// A build for x86-64-v3 or v4 as a whole (CMakeLists.txt, PIPELAY_X86_64_LEVEL) needs no second
+// clone; Quad stays four doubles there (an AVX-512 build runs these loops on 256-bit vectors).
 #pragma once
 
 namespace pipelay {
