@@ -208,13 +208,13 @@ class VesselMotion {
   VesselPlacement placement_;
   Eigen::Matrix3d headingRotation_;
   std::vector<ComponentResponse> responses_;
-  // The responses as dofs() sums them, four components at a time (waves/quad.h): per component i
+  // The responses as dofs() sums them, kQuad components at a time (waves/quad.h): per component i
   // its w_e and phase0, and per degree of freedom j at j * stride + i the amplitude's parts in
   // phase and in quadrature with the component's wave, A cos(zeta_j) and A sin(zeta_j), so that
   //   A cos(theta + zeta) = (A cos zeta) cos(theta) - (A sin zeta) sin(theta)
   // needs the cosine and sine of each component's theta only, not of one phase per degree of
   // freedom (a sixth of the sines and cosines). stride is the number of components padded to a
-  // multiple of four with zero amplitudes.
+  // multiple of kQuad with zero amplitudes.
   struct DofArrays {
     std::vector<double> frequency, phase0;
     std::vector<double> inPhase, quadrature;
