@@ -12,8 +12,8 @@ reference run of the same study:
     0.025 s, between the 0.02 s period of the per-node penalty contact and 0.1 s, while the contact
     force was HHT-averaged; it now acts at each step's end, see README "Contact in time steps".)
   - tolerance: the Newton tolerances (solver: relative_update_tolerance, residual_tolerance; the
-    scene's, else pipelay's defaults 1e-8 and 1e-6) 100 times looser, as they are, 100 times
-    tighter; reference the tightest.
+    scene's, else pipelay's defaults 1e-8 and 1e-6) 100 and 10 times looser, as they are, 100
+    times tighter; reference the tightest.
   - newton: full and modified Newton (solver: newton) at the scene's tolerances; reference full
     Newton with both tolerances 100 times tighter.
   - mesh: 10, 20 (the scene's), 40, 80 elements; reference 160. The seabed's penalty is per node,
@@ -150,7 +150,7 @@ def study(name, base):
     if name == "tolerance":
         relative, residual = tolerances(base)
         variants = [("rel %g, res %g%s" % (relative * f, residual * f, " (scene)" if f == 1 else ""),
-                     set_tolerances(base, relative * f, residual * f)) for f in (100, 1, 0.01)]
+                     set_tolerances(base, relative * f, residual * f)) for f in (100, 10, 1, 0.01)]
         return variants[:-1], variants[-1], dt
     if name == "newton":
         relative, residual = tolerances(base)
