@@ -36,3 +36,11 @@ add_test(NAME mpi.scene_two_ranks
 add_test(NAME mpi.restart_ranks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_ranks.sh $<TARGET_FILE:pipelay>
                  ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/inputs/paper/jlay_dynamic_8_5.yaml)
+
+# One mpirun at a time: Open MPI 4's mpirun makes its session directory under a per-user one in
+# /tmp (/tmp/ompi.HOST.UID) and removes that when it ends, so a second mpirun started meanwhile by
+# ctest -j2 can fail in orte_init ("unable to create the desired directory").
+set_tests_properties(mpi.scene_two_ranks mpi.restart_ranks PROPERTIES RESOURCE_LOCK mpirun)
+if(PIPELAY_MPI_TEST_SOURCES)
+  set_tests_properties(mpi.two_ranks PROPERTIES RESOURCE_LOCK mpirun)
+endif()
