@@ -1,5 +1,6 @@
-// Four doubles as one vector (eight in an AVX-512 build), for the sums over sea components (wave_field.cpp, vessel_motion.cpp),
-// and the attribute that compiles those loops for two instruction sets.
+// Four doubles as one vector (eight in an AVX-512 build), for the sums over sea components
+// (wave_field.cpp, vessel_motion.cpp), and the attribute that compiles those loops for two
+// instruction sets.
 //
 // The compilers do not vectorise a floating-point sum by themselves (that reorders its additions),
 // so the sums are written four components at a time with GCC's vector extension: one AVX2
@@ -27,9 +28,9 @@ constexpr int kQuad = 4;
 using Quad = double __attribute__((vector_size(32)));
 #endif
 
-// Four doubles from v[i] on: a reference, not a value, so that no function passes a 32-byte vector
-// by value (whose ABI differs between the two clones); aligned(8): std::vector aligns its data to
-// 16 bytes only, and may_alias: the arrays are written as doubles.
+// kQuad doubles from v[i] on: a reference, not a value, so that no function passes a vector by
+// value (a 32-byte one's ABI differs between the two clones); aligned(8): std::vector aligns its
+// data to 16 bytes only, and may_alias: the arrays are written as doubles.
 using QuadInMemory = double __attribute__((vector_size(kQuad * 8), aligned(8), __may_alias__));
 inline const QuadInMemory& quadAt(const double* v, int i) {
   return *reinterpret_cast<const QuadInMemory*>(v + i);
