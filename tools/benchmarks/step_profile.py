@@ -2,7 +2,7 @@
 """Where one time step of the dynamic J-lay goes, in instructions, function by function.
 
     python3 tools/benchmarks/step_profile.py --pipelay BUILD/pipelay [--scene VARIANT.yaml]
-                                             [--from 10] [--to 40] [--top 30]
+                                             [--from 10] [--to 40] [--top 25] [--keep DIR]
 
 Wall times on a shared 2-core VM drift by 15-40 % from hour to hour; instruction counts do not, so
 a change of 1 % shows. The lay stage is run twice under callgrind from the checkpoint its static
@@ -19,8 +19,8 @@ Nothing is asserted: this is a measurement, to be quoted with the build it ran o
 
 Needs valgrind (`apt-get install valgrind`), which cannot run AVX-512: configure the build with
 `-DPIPELAY_X86_64_LEVEL=3` (x86-64-v3; the default x86-64-v4 build stops with SIGILL under
-valgrind), and `-DCMAKE_CXX_FLAGS=-g` to see inlined functions' files. A lay step under callgrind
-takes ~50x its native time: the default 30 s of lay (300 steps) take a minute or two.
+valgrind). A lay step under callgrind takes ~50x its native time: the default 30 s of lay (300
+steps) take a minute or two.
 """
 import argparse
 import os
@@ -63,7 +63,10 @@ def lay_variant(text, duration):
 
 
 def costs(outfile, inclusive):
-    """Per function name: its instructions in a callgrind output file."""
+    """Per function name: its instructions in a callgrind output file. Exclusive costs add up over
+    the entries of a function (a -g build lists the code inlined from each header apart);
+    inclusive ones are the largest entry's (callgrind_annotate lists a function's inclusive cost
+    under more than one spelling of its file)."""
     done = subprocess.run(["callgrind_annotate", "--auto=no", "--threshold=100",
                            "--inclusive=" + ("yes" if inclusive else "no"), outfile],
                           capture_output=True, text=True, check=True)
@@ -74,7 +77,8 @@ def costs(outfile, inclusive):
             continue
         name = re.sub(r"\s*\[/.*\]$", "", m.group(2)).strip()
         name = re.sub(r"^[^ :]*:(?!:)", "", name)  # "file:function" -> "function"
-        out[name] = out.get(name, 0) + int(m.group(1).replace(",", ""))
+        value = int(m.group(1).replace(",", ""))
+        out[name] = max(out.get(name, 0), value) if inclusive else out.get(name, 0) + value
     return out
 
 
@@ -93,13 +97,16 @@ def main():
     parser.add_argument("--from", dest="first", type=float, default=10.0, help="s of lay, shorter run")
     parser.add_argument("--to", dest="last", type=float, default=40.0, help="s of lay, longer run")
     parser.add_argument("--top", type=int, default=25, help="functions listed")
+    parser.add_argument("--keep", metavar="DIR", help="keep the runs (callgrind files) in DIR")
     args = parser.parse_args()
     if not args.last > args.first:
         raise SystemExit("step_profile: --to must exceed --from")
     base = open(args.scene).read()
     dt = float(re.search(r"time_step: ([0-9.eE+-]+)", base).group(1))
     steps = round((args.last - args.first) / dt)
-    with tempfile.TemporaryDirectory() as work:
+    with tempfile.TemporaryDirectory() as temporary:
+        work = args.keep or temporary
+        os.makedirs(work, exist_ok=True)
         run(args.pipelay, lay_variant(base, args.first), work, "statics")  # the checkpoint, once
         restart = ["--restart", os.path.join(work, "statics", "checkpoints", "03_to_vessel_end.h5"),
                    "--from-stage", "lay"]
