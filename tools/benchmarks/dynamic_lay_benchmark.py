@@ -16,6 +16,7 @@ difference) are not in it. Reports, per mesh:
   - the whole process's wall time for the full 180 s (20 elements only: the paper's case),
   - the time stepping per simulated 180 s and per step, and the real-time factor,
   - the cost per element per step (flat when the code scales linearly),
+  - the Newton iterations per step of the longer lay run, and how many of them took a new tangent,
   - the split of the longer lay run's time over modules and solver (pipelay's own `time ...`
     lines).
 Nothing is asserted: this is a measurement, to be quoted with the machine it ran on.
@@ -26,6 +27,8 @@ Unscaled, 10^4 elements would rest on a seabed 500 times stiffer, which is anoth
 static stages need many cut-backs), not the same one at a finer mesh.
 """
 import argparse
+import csv
+import glob
 import os
 import re
 import subprocess
@@ -50,6 +53,23 @@ def run(pipelay, text, workdir, tag, extra=()):
     wall = time.perf_counter() - start
     timers = dict(re.findall(r"^time (.+?): ([0-9.eE+-]+) s", out, re.M))
     return wall, {k: float(v) for k, v in timers.items()}
+
+
+def newton_counts(output):
+    """Newton iterations and new tangents per accepted step of a run's last stage (its
+    convergence.csv: one row per iteration, iteration 0 being the step's start)."""
+    stages = sorted(glob.glob(os.path.join(output, "[0-9][0-9]_*", "convergence.csv")))
+    steps = iterations = tangents = 0
+    with open(stages[-1]) as f:
+        for row in csv.DictReader(f):
+            if row["converged"] != "1":
+                continue
+            if row["iteration"] == "0":
+                steps += 1
+            else:
+                iterations += 1
+                tangents += row["new_tangent"] == "1"
+    return iterations / steps, tangents / steps
 
 
 def variant(text, elements, duration):
@@ -94,6 +114,8 @@ def main():
             print("  time stepping: %.3g s per step, %.3g s per 180 s (real-time factor %.0f)"
                   % (per_step, per_step * 180 / dt, dt / per_step))
             print("  per element per step: %.3g us" % (1e6 * per_step / n))
+            iterations, tangents = newton_counts(os.path.join(work, "b%d_0" % n))
+            print("  Newton per step: %.2f iterations, %.2f of them with a new tangent" % (iterations, tangents))
             total = best2[1]["total"]
             for name, seconds in sorted(best2[1].items(), key=lambda kv: -kv[1]):
                 if name != "total" and seconds > 0.01 * total:
