@@ -120,6 +120,10 @@ def main():
                                    "--callgrind-out-file=" + out, args.pipelay, scene, "--quiet",
                                    "-o", os.path.join(work, tag)] + restart,
                                   capture_output=True, text=True)
+            if done.returncode == -4:  # SIGILL
+                raise SystemExit("step_profile: %s stopped at an instruction valgrind cannot run: an "
+                                 "x86-64-v4 (AVX-512) build? Configure one with "
+                                 "-DPIPELAY_X86_64_LEVEL=3" % args.pipelay)
             if done.returncode != 0:
                 last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
                 raise SystemExit("step_profile: %s run failed (%d): %s" % (tag, done.returncode, last[:300]))
