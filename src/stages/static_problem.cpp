@@ -335,19 +335,24 @@ void StaticProblem::refreshElements() {
   }
   for (int e = 0; e < model_.elementCount(); ++e)
     if (model_.elements[e].active) allElements_.push_back(e);
-  elementMass_ = elementMasses(model_, consistentMass_);
+  setMass(consistentMass_);
 }
 
 void StaticProblem::setDynamics(bool consistentMass, double a0, double a1) {
   consistentMass_ = consistentMass;
-  elementMass_ = elementMasses(model_, consistentMass);
+  setMass(consistentMass);
   massDamping_ = a0;
   stiffnessDamping_ = a1;
 }
 
-void StaticProblem::addMassTimes(const std::vector<Vector6d>& rate, double scale,
-                                 double tangentScale, double* residual, double* jacobian) const {
+void StaticProblem::setMass(bool consistent) {
+  elementMass_ = elementMasses(model_, consistent);
   const BlockGraph& g = map_.graph;
+  massRows_.assign(g.ownedCount(), MassRow());
+  for (int r = 0; r < g.ownedCount(); ++r) {
+    const int self = map_.blockOf(r, r);  // owned nodes come first in the overlap
+    for (int k = 0; k < 6; ++k) massRows_[r].value[k] = g.valueIndex(r, k, self, k);
+  }
   for (int e : localElements_) {
     const ElementMass& m = elementMass_[e];
     const BeamElement& element = model_.elements[e];
@@ -355,16 +360,28 @@ void StaticProblem::addMassTimes(const std::vector<Vector6d>& rate, double scale
       const int node = element.node[i], other = element.node[1 - i];
       const int r = map_.ownedIndex[node];
       if (r < 0) continue;
-      Eigen::Map<Vector6d> row(residual + 6 * r);
-      row.head<3>() += scale * (m.d * rate[node].head<3>() + m.c * rate[other].head<3>());
-      row.tail<3>() += scale * m.j * rate[node].tail<3>();
-      if (!jacobian) continue;
-      const int self = map_.blockOf(r, map_.overlapIndex[node]);
-      for (int k = 0; k < 6; ++k) jacobian[g.valueIndex(r, k, self, k)] += tangentScale * (k < 3 ? m.d : m.j);
+      massRows_[r].diagonal += (Vector6d() << m.d, m.d, m.d, m.j, m.j, m.j).finished();
       if (m.c == 0) continue;
+      MassCoupling coupling{other, m.c, {}};
       const int coupled = map_.blockOf(r, map_.overlapIndex[other]);
-      for (int k = 0; k < 3; ++k) jacobian[g.valueIndex(r, k, coupled, k)] += tangentScale * m.c;
+      for (int k = 0; k < 3; ++k) coupling.value[k] = g.valueIndex(r, k, coupled, k);
+      massRows_[r].couplings.push_back(coupling);
     }
+  }
+}
+
+void StaticProblem::addMassTimes(const std::vector<Vector6d>& rate, double scale,
+                                 double tangentScale, double* residual, double* jacobian) const {
+  for (int r = 0; r < map_.graph.ownedCount(); ++r) {
+    const MassRow& m = massRows_[r];
+    const int node = static_cast<int>(map_.graph.ownedNodes[r]);
+    Eigen::Map<Vector6d> row(residual + 6 * r);
+    row += scale * m.diagonal.cwiseProduct(rate[node]);
+    for (const MassCoupling& c : m.couplings) row.head<3>() += (scale * c.c) * rate[c.node].head<3>();
+    if (!jacobian) continue;
+    for (int k = 0; k < 6; ++k) jacobian[m.value[k]] += tangentScale * m.diagonal[k];
+    for (const MassCoupling& c : m.couplings)
+      for (int k = 0; k < 3; ++k) jacobian[c.value[k]] += tangentScale * c.c;
   }
 }
 

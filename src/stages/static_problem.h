@@ -210,6 +210,22 @@ class StaticProblem : public NonlinearProblem {
   std::vector<int> localElements_, allElements_;
   const TimeStep* timeStep_ = nullptr;
   std::vector<ElementMass> elementMass_;
+  // elementMass_ gathered by owned row (setMass): the diagonal [m m m j j j] of the row's node
+  // over its active elements, and for a consistent mass each element's coupling c to the other
+  // node; with the Jacobian value indices these add to. addMassTimes, called in every evaluation,
+  // then runs down the rows without looking up a block.
+  struct MassCoupling {
+    int node = 0;  // the other node (global)
+    double c = 0;
+    std::array<int, 3> value{};  // Jacobian values of (row k, other node's k), k = 0..2
+  };
+  struct MassRow {
+    Vector6d diagonal = Vector6d::Zero();
+    std::array<int, 6> value{};  // Jacobian values of (k, k) in the row's own block
+    std::vector<MassCoupling> couplings;
+  };
+  std::vector<MassRow> massRows_;
+  void setMass(bool consistent);
   bool consistentMass_ = false;
   std::vector<std::string> inactive_;
   double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
