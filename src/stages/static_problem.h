@@ -180,6 +180,8 @@ class StaticProblem : public NonlinearProblem {
   // Adds the HHT terms to an assembled F and K: (1 + alpha) F - alpha F_n + M a, and the tangent
   // (1 + alpha) K + M / (beta dt^2).
   void addInertia(double* residual, double* jacobian) const;
+  // elementMass_ and massRows_ for a lumped or consistent mass (after the elements changed too).
+  void setMass(bool consistent);
   // Adds scale * M r to the owned rows of residual and tangentScale * M to the jacobian (when not
   // null), r: a rate per global node (velocities or accelerations). Without the T(theta) column
   // map: Newmark's rates are linear in the increments themselves.
@@ -225,7 +227,6 @@ class StaticProblem : public NonlinearProblem {
     std::vector<MassCoupling> couplings;
   };
   std::vector<MassRow> massRows_;
-  void setMass(bool consistent);
   bool consistentMass_ = false;
   std::vector<std::string> inactive_;
   double massDamping_ = 0, stiffnessDamping_ = 0;  // Rayleigh's a0 (1/s), a1 (s)
