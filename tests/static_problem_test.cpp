@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <tuple>
 
 #include "beam/corotational_beam.h"
 #include "buoyancy/buoyancy.h"
@@ -152,8 +153,12 @@ TEST(StaticProblem, JacobianMatchesCentralDifferenceOfResidual) {
 
 // A time step (alpha = -0.3) of a pipe pressed into the seabed at some nodes, sliding against
 // friction at others: the HHT residual with the contact force at the step's end, M a_n+1 and the
-// velocity-dependent terms through Newmark's rates.
-TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
+// velocity-dependent terms through Newmark's rates; with a lumped and a consistent mass (whose
+// couplings between neighbours join the Jacobian), and with mass-proportional Rayleigh damping.
+class TimeStepJacobian : public ::testing::TestWithParam<std::tuple<bool, double>> {};
+
+TEST_P(TimeStepJacobian, WithSeabedContactMatchesCentralDifference) {
+  const auto [consistentMass, massDamping] = GetParam();
   const PipeOnSeabed scene;
   const Model& model = scene.model;
   const Environment& environment = scene.environment;
@@ -163,7 +168,7 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
   const DofMap map = DofMap::build(model, 0, 1);
   Timers timers;
   StaticProblem problem(model, environment, modules, map, timers);
-  problem.setDynamics(false, 0, 0);
+  problem.setDynamics(consistentMass, massDamping, 0);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   TimeStep step;
@@ -186,6 +191,10 @@ TEST(StaticProblem, TimeStepJacobianWithSeabedContactMatchesCentralDifference) {
   for (int i = 0; i < n; ++i) x[i] = (i % 6 < 3 ? 0.004 : 0.01) * u(rng);
   expectJacobianMatchesDifferences(problem, map.graph, x);
 }
+
+INSTANTIATE_TEST_SUITE_P(StaticProblem, TimeStepJacobian,
+                         ::testing::Values(std::make_tuple(false, 0.0), std::make_tuple(true, 0.0),
+                                           std::make_tuple(true, 0.3)));
 
 // Two threads: the same residual and Jacobian as one, bit for bit, in a time step with the beam,
 // gravity and the seabed (with its step-end part), each thread evaluating all of them on half of
