@@ -401,9 +401,10 @@ void StaticProblem::addInertia(double* residual, double* jacobian) const {
     const int n = static_cast<int>(g.ownedNodes[r]);
     Eigen::Map<Eigen::Vector3d>(residual + 6 * r) += *added * trial_.acceleration[n].head<3>();
     if (!jacobian) continue;
-    const int self = map_.blockOf(r, r);  // owned nodes come first in the overlap
+    // (i, j) of the row's own block: its point row i is contiguous from (i, i) on either side.
+    const std::array<int, 6>& diagonal = massRows_[r].value;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) jacobian[g.valueIndex(r, i, self, j)] += massFactor * (*added)(i, j);
+      for (int j = 0; j < 3; ++j) jacobian[diagonal[i] + (j - i)] += massFactor * (*added)(i, j);
   }
 }
 

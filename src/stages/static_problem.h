@@ -214,8 +214,8 @@ class StaticProblem : public NonlinearProblem {
   std::vector<ElementMass> elementMass_;
   // elementMass_ gathered by owned row (setMass): the diagonal [m m m j j j] of the row's node
   // over its active elements, and for a consistent mass each element's coupling c to the other
-  // node; with the Jacobian value indices these add to. addMassTimes, called in every evaluation,
-  // then runs down the rows without looking up a block.
+  // node; with the Jacobian value indices these add to. addMassTimes and the added mass in
+  // addInertia, called in every evaluation, then run down the rows without looking up a block.
   struct MassCoupling {
     int node = 0;  // the other node (global)
     double c = 0;
