@@ -205,9 +205,10 @@ class WaveField {
   // The sums over the components are the cost of every evaluation (one per node and element per
   // time step), so the field keeps what they need per component as contiguous arrays of
   // constants, and the sums run kQuad components at a time (waves/quad.h: four with AVX2, eight
-  // with AVX-512, where the processor has them). Components travelling the same way sit next to each other, in runs: a run's heading
-  // (cos mu, sin mu) factors out of its sums, which leaves eight of them for the kinematics instead
-  // of 18 and two for the surface instead of three (a long-crested sea is one run).
+  // with AVX-512, where the processor has them). Components travelling the same way sit next to
+  // each other, in runs: a run's heading (cos mu, sin mu) factors out of its sums, which leaves
+  // eight of them for the kinematics instead of 18 and two for the surface instead of three (a
+  // long-crested sea is one run).
   // Each run is padded to a multiple of kQuad with zero-amplitude copies of its last component,
   // which add exact zeros to every sum and spare the loops a remainder.
   struct Run {
