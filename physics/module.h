@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,6 +42,16 @@ class ContributionSink {
   virtual void addNodeMass(int node, const Eigen::Matrix3d& mass) = 0;
 };
 
+// Runs body(begin, end) over ranges that together cover [0, count), possibly on two threads at
+// once (StaticProblem's worker): a body must write only what belongs to its own indices. For a
+// module's per-step preparation (the sea at every node, beginStep), the part of a time step that
+// is not an evaluation and would otherwise keep the second core idle.
+class ParallelRanges {
+ public:
+  virtual ~ParallelRanges() = default;
+  virtual void run(int count, const std::function<void(int begin, int end)>& body) const = 0;
+};
+
 // What a module is evaluated at.
 struct EvaluationContext {
   const Model& model;
@@ -59,7 +70,18 @@ struct EvaluationContext {
   // Rayleigh's stiffness-proportional damping a1 (s) of a dynamic stage: a module with an elastic
   // stiffness (the beam) adds a1 K v for the deformation rate of its elements.
   double stiffnessDamping = 0.0;
+  // Where a loop over nodes or elements may be split between threads (null: one thread).
+  const ParallelRanges* parallel = nullptr;
 };
+
+// body(begin, end) over [0, count): on c.parallel's threads when it has them, else all at once.
+inline void forRanges(const EvaluationContext& c, int count,
+                      const std::function<void(int begin, int end)>& body) {
+  if (c.parallel)
+    c.parallel->run(count, body);
+  else
+    body(0, count);
+}
 
 // Per-element result columns a module reports (the beam's section forces, say); the output
 // writers print every column of every module.

@@ -39,8 +39,9 @@ LayRun run(const std::string& text, int threads = 1) {
 
 TEST(JLayDynamic, TwoThreadsGiveTheSameStatesBitForBit) {
   // Every row of the residual and Jacobian is summed in the same order on one thread and on two
-  // (StaticProblem), so every state must be equal to the last bit: 5 s of lay, with the seabed's
-  // step-end part, Morison, buoyancy in waves, and the vessel.
+  // (StaticProblem), and the sea sampled at each step's start is the same at every node whichever
+  // thread sampled it (WorkerRanges), so every state must be equal to the last bit: 5 s of lay,
+  // with the seabed's step-end part, Morison, buoyancy in waves, and the vessel.
   const std::string text = replaced(fileText(kScene), "duration: 180", "duration: 5");
   const LayRun one = run(text, 1), two = run(text, 2);
   ASSERT_EQ(one.states.size(), 50u);

@@ -1,11 +1,13 @@
 // WorkerThread: every task runs exactly once, on the worker or (when the worker has not begun it)
-// on its owner, and what a task throws reaches the owner.
+// on its owner, and what a task throws reaches the owner. WorkerRanges: a loop split between the
+// two covers every index exactly once.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "assembly/worker_thread.h"
 
@@ -109,6 +111,33 @@ TEST(WorkerThread, CancelRunsATaskAtMostOnceAndDropsItsFailure) {
   worker.start(works);
   worker.finish();
   EXPECT_EQ(after, 1);
+}
+
+TEST(WorkerRanges, CoversEveryIndexOnceAndPassesFailuresOn) {
+  WorkerThread worker;
+  const WorkerRanges ranges(worker);
+  for (int count : {0, 1, 2, 3, 21, 1000}) {
+    std::vector<int> visits(count, 0);
+    ranges.run(count, [&](int begin, int end) {
+      ASSERT_LE(0, begin);
+      ASSERT_LE(begin, end);
+      ASSERT_LE(end, count);
+      for (int i = begin; i < end; ++i) ++visits[i];
+    });
+    for (int i = 0; i < count; ++i) EXPECT_EQ(visits[i], 1) << "index " << i << " of " << count;
+  }
+  // A failure in either half reaches the caller, and the worker takes the next loop as usual.
+  for (int failing : {0, 1}) {
+    EXPECT_THROW(ranges.run(10, [&](int begin, int) {
+                   if ((begin == 0) == (failing == 0)) throw std::domain_error("element left its range");
+                 }),
+                 std::domain_error);
+  }
+  std::vector<int> visits(4, 0);
+  ranges.run(4, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) ++visits[i];
+  });
+  EXPECT_EQ(visits, std::vector<int>(4, 1));
 }
 
 }  // namespace

@@ -62,18 +62,25 @@ void Hydrodynamics::beginStep(const EvaluationContext& c) {
   nodeStart_.assign(nodes, Eigen::Vector3d::Zero());
   nodeWater_.assign(nodes, WaterKinematics());
   nodeSurface_.assign(nodes, SurfacePoint());
-  std::vector<char> done(nodes, 0);
-  for (int e : c.elements) {
-    const BeamElement& element = c.model.elements[e];
-    for (int node : element.node) {
-      if (done[node]) continue;
-      done[node] = 1;
+  // The nodes of the step's elements, each once; then the sea at each (every component at every
+  // node: the step's largest cost outside the evaluations), split between the threads.
+  stepNodes_.clear();
+  stepNodeMarked_.assign(nodes, 0);
+  for (int e : c.elements)
+    for (int node : c.model.elements[e].node)
+      if (!stepNodeMarked_[node]) {
+        stepNodeMarked_[node] = 1;
+        stepNodes_.push_back(node);
+      }
+  forRanges(c, static_cast<int>(stepNodes_.size()), [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const int node = stepNodes_[i];
       const Eigen::Vector3d& x = c.configuration.position[node];
       nodeStart_[node] = x;
       const WaveKinematics k = sea.kinematicsBelowSurface(x, c.time, nodeSurface_[node]);
       nodeWater_[node] = {k.velocity, k.acceleration, k.velocityGradient, k.accelerationGradient};
     }
-  }
+  });
   stepTime_ = c.time;
 }
 

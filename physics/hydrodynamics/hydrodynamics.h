@@ -40,6 +40,8 @@ class Hydrodynamics : public PhysicsModule {
   std::vector<Eigen::Vector3d> nodeStart_;
   std::vector<WaterKinematics> nodeWater_;
   std::vector<SurfacePoint> nodeSurface_;
+  std::vector<int> stepNodes_;        // beginStep's: the nodes of the step's elements
+  std::vector<char> stepNodeMarked_;  // and which nodes are among them
 };
 
 }  // namespace pipelay

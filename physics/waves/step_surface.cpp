@@ -8,12 +8,15 @@ void StepSurface::prepare(const EvaluationContext& c) {
   if (!sea || !sea->linearisedPerStep()) return;
   middle_.assign(c.model.elementCount(), Eigen::Vector3d::Zero());
   surface_.assign(c.model.elementCount(), SurfacePoint());
-  for (int e : c.elements) {
-    const BeamElement& element = c.model.elements[e];
-    middle_[e] = 0.5 * (c.configuration.position[element.node[0]] +
-                        c.configuration.position[element.node[1]]);
-    surface_[e] = sea->surface(middle_[e].x(), middle_[e].y(), c.time);
-  }
+  forRanges(c, static_cast<int>(c.elements.size()), [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const int e = c.elements[i];
+      const BeamElement& element = c.model.elements[e];
+      middle_[e] = 0.5 * (c.configuration.position[element.node[0]] +
+                          c.configuration.position[element.node[1]]);
+      surface_[e] = sea->surface(middle_[e].x(), middle_[e].y(), c.time);
+    }
+  });
   time_ = c.time;
 }
 

@@ -108,4 +108,23 @@ void WorkerThread::loop() {
   }
 }
 
+void WorkerRanges::run(int count, const std::function<void(int, int)>& body) const {
+  const int half = count / 2;
+  if (half == 0) return body(0, count);
+  struct Range {
+    const std::function<void(int, int)>& body;
+    int begin, end;
+  } second{body, half, count};
+  // One pointer: small enough for std::function to hold without allocating.
+  const std::function<void()> task = [range = &second] { range->body(range->begin, range->end); };
+  worker_.start(task);
+  try {
+    body(0, half);
+  } catch (...) {
+    worker_.cancel();
+    throw;
+  }
+  worker_.finish();
+}
+
 }  // namespace pipelay

@@ -16,6 +16,8 @@
 #include <mutex>
 #include <thread>
 
+#include "module.h"
+
 namespace pipelay {
 
 class WorkerThread {
@@ -49,6 +51,18 @@ class WorkerThread {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::thread thread_;
+};
+
+// Loops split between a worker and its owner (ParallelRanges): the first half of a range on the
+// calling thread while the worker takes the second (or the caller, when the worker has not begun
+// it). Each index runs the same code on either thread, so the results do not depend on which.
+class WorkerRanges : public ParallelRanges {
+ public:
+  explicit WorkerRanges(WorkerThread& worker) : worker_(worker) {}
+  void run(int count, const std::function<void(int begin, int end)>& body) const override;
+
+ private:
+  WorkerThread& worker_;
 };
 
 }  // namespace pipelay

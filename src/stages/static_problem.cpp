@@ -45,6 +45,7 @@ StaticProblem::StaticProblem(const Model& model, const Environment& environment,
                              const DofMap& map, Timers& timers, int threads)
     : model_(model), environment_(environment), modules_(modules), map_(map),
       worker_(threads > 1 ? std::make_unique<WorkerThread>() : nullptr),
+      ranges_(worker_ ? std::make_unique<WorkerRanges>(*worker_) : nullptr),
       rotationTangent_(map.graph.overlapCount(), Eigen::Matrix3d::Identity()) {
   const int rows = map.graph.ownedCount(), split = worker_ ? rows / 2 : rows;
   for (const auto& module : modules_) moduleTime_.push_back(&timers.entry("module " + module->name()));
@@ -83,7 +84,8 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   constraints_ = std::move(constraints);
   loads_ = std::move(loads);
   const EvaluationContext context{model_, start_, environment_, localElements_,
-                                  moduleLoadFactor_, 0.0, stepTime()};
+                                  moduleLoadFactor_, 0.0, stepTime(), stiffnessDamping_,
+                                  ranges_.get()};
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!active(*modules_[m])) continue;
     ScopedTimer timer(*moduleTime_[m]);

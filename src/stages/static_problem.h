@@ -199,6 +199,7 @@ class StaticProblem : public NonlinearProblem {
   const DofMap& map_;
   // The thread the second part runs on (null: one part, on the caller's).
   std::unique_ptr<WorkerThread> worker_;
+  std::unique_ptr<WorkerRanges> ranges_;  // the modules' loops on it (beginStep)
   std::vector<std::unique_ptr<Part>> parts_;  // one, or two with a worker
   std::vector<Timers::Entry*> moduleTime_;    // per module: "module <name>"
 

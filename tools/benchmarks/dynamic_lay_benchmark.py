@@ -87,14 +87,16 @@ def main():
     parser.add_argument("--scene", default=SCENE, help="a variant of the J-lay scene (default: the paper's)")
     parser.add_argument("--elements", type=int, nargs="+", default=[20, 200, 2000])
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
+    parser.add_argument("--cores", choices=["1", "2"], help="pipelay's --cores (default: its own choice)")
     args = parser.parse_args()
     base = open(args.scene).read()
+    cores = ["--cores", args.cores] if args.cores else []
     dt = float(re.search(r"time_step: ([0-9.]+)", base).group(1))
     with tempfile.TemporaryDirectory() as work:
         for n in args.elements:
             d1, d2 = (20.0, 180.0) if n <= 200 else (2.0, 12.0)
-            run(args.pipelay, variant(base, n, d1), work, "s%d" % n)  # the static stages, once
-            lay = ["--restart", os.path.join(work, "s%d" % n, "checkpoints", "03_to_vessel_end.h5"),
+            run(args.pipelay, variant(base, n, d1), work, "s%d" % n, cores)  # the static stages, once
+            lay = cores + ["--restart", os.path.join(work, "s%d" % n, "checkpoints", "03_to_vessel_end.h5"),
                    "--from-stage", "lay"]
             best1 = best2 = whole = None
             for r in range(args.repeat):
@@ -103,7 +105,7 @@ def main():
                 if best1 is None or w1 < best1[0]: best1 = (w1, t1)
                 if best2 is None or w2 < best2[0]: best2 = (w2, t2)
                 if n == 20:  # the paper's case, all of it
-                    w, _ = run(args.pipelay, base, work, "w%d" % r)
+                    w, _ = run(args.pipelay, base, work, "w%d" % r, cores)
                     whole = w if whole is None else min(whole, w)
             steps = (d2 - d1) / dt
             stepping = best2[1]["total"] - best1[1]["total"]
