@@ -6,6 +6,7 @@
 namespace pipelay {
 
 BackgroundWriter::~BackgroundWriter() {
+  changed_.notify_all();  // the queued jobs now, not at the thread's next look
   {
     std::unique_lock<std::mutex> lock(mutex_);
     changed_.wait(lock, [this] { return jobs_.empty() && !busy_; });
@@ -16,6 +17,7 @@ BackgroundWriter::~BackgroundWriter() {
 }
 
 void BackgroundWriter::submit(std::function<void()> job) {
+  bool wake = false;
   {
     std::unique_lock<std::mutex> lock(mutex_);
     rethrowError();
@@ -24,11 +26,13 @@ void BackgroundWriter::submit(std::function<void()> job) {
     // Each job holds a copy of a state: a bounded queue bounds the memory when the disk is slow.
     changed_.wait(lock, [this] { return jobs_.size() < kMaxQueued; });
     jobs_.push_back(std::move(job));
+    wake = sleeping_ || jobs_.size() >= kWakeAt;
   }
-  changed_.notify_all();
+  if (wake) changed_.notify_all();
 }
 
 void BackgroundWriter::wait() {
+  changed_.notify_all();  // the queued jobs now, not at the thread's next look
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return jobs_.empty() && !busy_; });
   rethrowError();
@@ -52,8 +56,16 @@ void BackgroundWriter::rethrowError() {
 
 void BackgroundWriter::run() {
   std::unique_lock<std::mutex> lock(mutex_);
+  const auto ready = [this] { return stop_ || !jobs_.empty(); };
+  auto lastJob = std::chrono::steady_clock::now();
   for (;;) {
-    changed_.wait(lock, [this] { return stop_ || !jobs_.empty(); });
+    if (std::chrono::steady_clock::now() - lastJob < kBusySpell) {
+      if (!changed_.wait_for(lock, kPoll, ready)) continue;
+    } else {
+      sleeping_ = true;
+      changed_.wait(lock, ready);
+      sleeping_ = false;
+    }
     if (jobs_.empty()) return;  // stop_, nothing left
     std::function<void()> job = std::move(jobs_.front());
     jobs_.pop_front();
@@ -72,6 +84,7 @@ void BackgroundWriter::run() {
     ++jobsRun_;
     jobSeconds_ += took.count();
     if (failure && !error_) error_ = failure;
+    lastJob = std::chrono::steady_clock::now();
     changed_.notify_all();
   }
 }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
@@ -44,8 +45,10 @@ void appendNumber(std::string& out, long long value) {
 
 void appendNumber(std::string& out, int value) { appendNumber(out, static_cast<long long>(value)); }
 
-// Writes text to path through path + ".tmp" and a rename.
-void writeFileAtomically(const fs::path& path, const std::string& text) {
+// Writes the pieces, one after the other, to path through path + ".tmp" and a rename: a long
+// stage's history and log go out as they were kept, without first being copied into one string
+// (at 1800 steps that copy, 0.7 MB grown row by row, cost 5 % of the time stepping).
+void writeFileAtomically(const fs::path& path, const std::vector<std::string_view>& pieces) {
   fs::path temporary = path;
   temporary += ".tmp";
   {
@@ -53,7 +56,8 @@ void writeFileAtomically(const fs::path& path, const std::string& text) {
     if (!stream) {
       throw std::runtime_error("cannot create '" + temporary.string() + "': " + std::generic_category().message(errno));
     }
-    stream.write(text.data(), static_cast<std::streamsize>(text.size()));
+    for (const std::string_view piece : pieces)
+      stream.write(piece.data(), static_cast<std::streamsize>(piece.size()));
     stream.flush();
     if (!stream) {
       const std::string reason = std::generic_category().message(errno);
@@ -70,6 +74,10 @@ void writeFileAtomically(const fs::path& path, const std::string& text) {
     fs::remove(temporary, ignored);
     throw std::runtime_error("cannot write '" + path.string() + "': " + error.message());
   }
+}
+
+void writeFileAtomically(const fs::path& path, const std::string& text) {
+  writeFileAtomically(path, std::vector<std::string_view>{text});
 }
 
 // Column name as the files spell it: spaces (and commas, which would break a CSV) become '_'.
@@ -360,9 +368,8 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
                              const std::vector<Vector6d>& reactions) {
   checkFrame(model, configuration, elementResults, reactions);
   model_ = &model;
-  last_ = configuration;
-  lastElements_ = elementResults;
-  lastReactions_ = reactions;
+  // One copy of the state, for the frame's job and for the CSV files at the end.
+  last_ = std::make_shared<const Frame>(Frame{configuration, elementResults, reactions});
   if (!spec_.vtk) return;
 
   char name[48];
@@ -371,8 +378,8 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
   // Formatted and written on the background thread, from the job's own copy of the state (the
   // model's nodes, connectivity and lines, which the file shows, do not change during a run).
   const fs::path path = fs::path(directory_) / "frames" / name;
-  background_.submit([path, &model, configuration, elementResults, reactions] {
-    writeFileAtomically(path, vtuText(model, configuration, elementResults, reactions));
+  background_.submit([path, &model, frame = last_] {
+    writeFileAtomically(path, vtuText(model, frame->configuration, frame->elements, frame->reactions));
   });
   frames_.emplace_back(loadFactor, relative);
 }
@@ -438,13 +445,15 @@ void StageWriter::formatPendingHistory() {
   if (pendingHistory_.empty()) return;
   background_.submit([this, rows = std::exchange(pendingHistory_, {})] {
     for (const HistoryRow& row : rows) {
-      std::string text;
+      if (historyRuns_.empty() || historyRuns_.back().columns != row.valueOf.size())
+        historyRuns_.push_back({row.valueOf.size(), {}});
+      std::string& text = historyRuns_.back().rows;
       appendNumber(text, row.time);
       for (const int i : row.valueOf) {
         text += ',';
         if (i >= 0) appendNumber(text, row.values[i]);  // a column this row does not have: empty
       }
-      historyRows_.emplace_back(std::move(text), static_cast<int>(row.valueOf.size()));
+      text += '\n';
     }
   });
 }
@@ -456,25 +465,38 @@ void StageWriter::finish() {
   const fs::path stage(directory_);
 
   if (historyStarted_) {  // history.csv: one row per time step
-    std::string text = "time_s";
-    for (const std::string& name : historyNames_) text += "," + name;
-    text += '\n';
-    for (const auto& [row, columns] : historyRows_) {
-      text += row;
-      // The columns that came after this row: empty.
-      text.append(historyNames_.size() - columns, ',');
-      text += '\n';
+    std::string header = "time_s";
+    for (const std::string& name : historyNames_) header += "," + name;
+    header += '\n';
+    std::vector<std::string_view> pieces{header};
+    // The runs of rows recorded before the last columns came get those columns, empty.
+    std::vector<std::string> padded;
+    padded.reserve(historyRuns_.size());  // no reallocation: pieces point into these strings
+    for (const HistoryRun& run : historyRuns_) {
+      const size_t missing = historyNames_.size() - run.columns;
+      if (missing == 0) {
+        pieces.push_back(run.rows);
+        continue;
+      }
+      std::string& text = padded.emplace_back();
+      for (size_t begin = 0, end; begin < run.rows.size(); begin = end + 1) {
+        end = run.rows.find('\n', begin);
+        text.append(run.rows, begin, end - begin);
+        text.append(missing, ',');
+        text += '\n';
+      }
+      pieces.push_back(text);
     }
-    writeFileAtomically(stage / "history.csv", text);
+    writeFileAtomically(stage / "history.csv", pieces);
   }
 
   // convergence.csv: always, it is the log of the solve. new_tangent and reused_tangent_update
   // (blank when not computed) tell a modified-Newton solve's iterations apart (NewtonIteration).
   {
-    const std::string out =
-        "step,load_factor,converged,iteration,residual_norm,relative_update,new_tangent,"
-        "reused_tangent_update\n" + convergenceRows_;
-    writeFileAtomically(stage / "convergence.csv", out);
+    writeFileAtomically(stage / "convergence.csv",
+                        {"step,load_factor,converged,iteration,residual_norm,relative_update,"
+                         "new_tangent,reused_tangent_update\n",
+                         convergenceRows_});
   }
 
   if (spec_.csv && model_) {
@@ -492,23 +514,23 @@ void StageWriter::finish() {
       appendNumber(out, nodeLine[n]);
       out += ',';
       appendNumber(out, arc[n]);
-      const Eigen::Vector3d& x = last_.position[n];
+      const Eigen::Vector3d& x = last_->configuration.position[n];
       const Eigen::Vector3d u = x - model.referencePosition[n];
-      const Eigen::Vector3d r = nodeRotationVector(model, last_, n);
+      const Eigen::Vector3d r = nodeRotationVector(model, last_->configuration, n);
       for (int k = 0; k < 3; ++k) { out += ','; appendNumber(out, x(k)); }
       for (int k = 0; k < 3; ++k) { out += ','; appendNumber(out, u(k)); }
       for (int k = 0; k < 3; ++k) { out += ','; appendNumber(out, r(k)); }
       for (int k = 0; k < 6; ++k) {
         out += ',';
-        appendNumber(out, lastReactions_.empty() ? 0.0 : lastReactions_[n](k));
+        appendNumber(out, last_->reactions.empty() ? 0.0 : last_->reactions[n](k));
       }
       out += '\n';
     }
     writeFileAtomically(stage / "nodes.csv", out);
 
     out = "element,line,node1,node2,arc_length_mid_m";
-    for (std::size_t c = 0; c < lastElements_.names.size(); ++c) {
-      out += ',' + csvColumnName(lastElements_.names[c], lastElements_.units[c]);
+    for (std::size_t c = 0; c < last_->elements.names.size(); ++c) {
+      out += ',' + csvColumnName(last_->elements.names[c], last_->elements.units[c]);
     }
     out += '\n';
     for (int e = 0; e < model.elementCount(); ++e) {
@@ -522,7 +544,7 @@ void StageWriter::finish() {
       appendNumber(out, element.node[1]);
       out += ',';
       appendNumber(out, arc[element.node[0]] + 0.5 * restLength(model, e));
-      for (const std::vector<double>& column : lastElements_.values) {
+      for (const std::vector<double>& column : last_->elements.values) {
         out += ',';
         appendNumber(out, column[e]);
       }

@@ -6,6 +6,7 @@
 //   frames/step_NNNN.vtu + <stage>.pvd   every converged step, for ParaView
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,14 +83,22 @@ class StageWriter {
     std::vector<int> valueOf;
   };
   std::vector<HistoryRow> pendingHistory_;
-  // history.csv's rows so far (the background's), each with the values of the first n columns of
-  // historyNames_ (those there were when it was recorded), the absent ones empty.
-  std::vector<std::pair<std::string, int>> historyRows_;
+  // history.csv's rows so far (the background's), in runs of consecutive rows with the same
+  // number of columns (the first n of historyNames_, those there were when they were recorded),
+  // each row ending in a newline; finish() adds the columns a run lacks, empty.
+  struct HistoryRun {
+    size_t columns;
+    std::string rows;
+  };
+  std::vector<HistoryRun> historyRuns_;
   // Last frame, for the CSV files.
   const Model* model_ = nullptr;
-  Configuration last_;
-  ElementResults lastElements_;
-  std::vector<Vector6d> lastReactions_;
+  struct Frame {
+    Configuration configuration;
+    ElementResults elements;
+    std::vector<Vector6d> reactions;
+  };
+  std::shared_ptr<const Frame> last_;  // shared with its frame's job
   BackgroundWriter background_;  // last: its jobs finish before the members above go
 };
 
