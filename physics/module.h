@@ -89,7 +89,7 @@ struct ElementResults {
   std::vector<std::string> names;                // column names, e.g. "wall tension"
   std::vector<std::string> units;                // SI units, e.g. "N"
   std::vector<std::vector<double>> values;       // values[column][element]
-  void addColumn(std::string name, std::string unit, std::vector<double> column) {
+  void addColumn(std::string name, std::string unit, std::vector<double>&& column) {
     names.push_back(std::move(name));
     units.push_back(std::move(unit));
     values.push_back(std::move(column));

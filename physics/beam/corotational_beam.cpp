@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "beam/corotational_element.h"
 
@@ -28,10 +29,8 @@ CorotationalResponse evaluate(const EvaluationContext& c, int e, bool wantTangen
                                      stiffnessOf(c, element), wantTangent);
 }
 
-CorotationalSection sectionOf(const EvaluationContext& c, int e) {
-  const BeamElement& element = c.model.elements[e];
-  return evaluateCorotationalSection(nodesOf(c, element), element.restLength,
-                                     stiffnessOf(c, element));
+bool sameNodes(const ElementNodes& a, const ElementNodes& b) {
+  return a.x1 == b.x1 && a.x2 == b.x2 && a.q1.coeffs() == b.q1.coeffs() && a.q2.coeffs() == b.q2.coeffs();
 }
 
 // I - P: removes from an element's nodal velocities [v1 w1 v2 w2] their rigid-body part.
@@ -89,6 +88,25 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
   }
 }
 
+const CorotationalSection& CorotationalBeam::sectionOf(const EvaluationContext& c, int e) const {
+  const BeamElement& element = c.model.elements[e];
+  const ElementNodes nodes = nodesOf(c, element);
+  const BeamStiffness stiffness = stiffnessOf(c, element);
+  if (static_cast<int>(lastSections_.size()) != c.model.elementCount())
+    lastSections_.assign(c.model.elementCount(), {});
+  LastSection& last = lastSections_[e];
+  if (!last.known || !sameNodes(last.nodes, nodes) || last.restLength != element.restLength ||
+      last.stiffness.EA != stiffness.EA || last.stiffness.EI != stiffness.EI ||
+      last.stiffness.GJ != stiffness.GJ) {
+    last.section = evaluateCorotationalSection(nodes, element.restLength, stiffness);
+    last.nodes = nodes;
+    last.restLength = element.restLength;
+    last.stiffness = stiffness;
+    last.known = true;
+  }
+  return last.section;
+}
+
 std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
   // The angle of a rotation is acos((trace - 1) / 2): compared by its cosine, without an acos per
   // node at every accepted step.
@@ -96,7 +114,7 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
   for (int e : c.elements) {
     // A cable's bending stiffness only steadies the solve: how its ends turn does not matter.
     if (c.model.sections[c.model.elements[e].section].cable) continue;
-    const CorotationalSection r = sectionOf(c, e);
+    const CorotationalSection& r = sectionOf(c, e);
     // The sines of (3) alias: a triad turned 150 degrees from the element frame reads as 30. Past
     // 90 degrees between a nodal triad and the frame the element is not a pipe any more.
     const BeamElement& element = c.model.elements[e];
@@ -123,7 +141,7 @@ void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResu
   const int n = c.model.elementCount();
   std::vector<double> tension(n), torsion(n), moment1(n), moment2(n), curvature(n), strain(n);
   for (int e : c.elements) {  // released elements report zeros
-    const CorotationalSection r = sectionOf(c, e);
+    const CorotationalSection& r = sectionOf(c, e);
     const PipeSection& section = c.model.sections[c.model.elements[e].section];
     const Vector7d& f = r.localForce;
     tension[e] = f[3];
@@ -138,12 +156,12 @@ void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResu
     // for a cable: its wires do not bend as one section).
     strain[e] = f[3] / section.EA + (section.cable ? 0.0 : 0.5 * section.outerDiameter * curvature[e]);
   }
-  results.addColumn("wall tension", "N", tension);
-  results.addColumn("torsion", "N m", torsion);
-  results.addColumn("bending moment node 1", "N m", moment1);
-  results.addColumn("bending moment node 2", "N m", moment2);
-  results.addColumn("curvature", "1/m", curvature);
-  results.addColumn("strain", "-", strain);
+  results.addColumn("wall tension", "N", std::move(tension));
+  results.addColumn("torsion", "N m", std::move(torsion));
+  results.addColumn("bending moment node 1", "N m", std::move(moment1));
+  results.addColumn("bending moment node 2", "N m", std::move(moment2));
+  results.addColumn("curvature", "1/m", std::move(curvature));
+  results.addColumn("strain", "-", std::move(strain));
 }
 
 }  // namespace pipelay

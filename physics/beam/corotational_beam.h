@@ -2,6 +2,9 @@
 // the section forces engineers read: wall tension, bending moment, torsion and strain.
 #pragma once
 
+#include <vector>
+
+#include "beam/corotational_element.h"
 #include "module.h"
 
 namespace pipelay {
@@ -29,6 +32,22 @@ class CorotationalBeam : public PhysicsModule {
   // (The paper's own 8.2 example bends 90 degrees over three elements: ends turn ~0.5 rad.)
   static constexpr double kMaxLocalRotation = 1.0;  // rad
   static constexpr double kMaxFrameAngle = 1.2;     // rad, nodal triad to element frame, any axis
+
+ private:
+  // Element e's local state in c: computed once per state of its nodes, because checkConverged
+  // and addElementResults read it at the same accepted state, in every step of a dynamic stage
+  // (2 % of a J-lay time step for the second evaluation). Kept with the nodes' state and the rest
+  // length it came from, and compared bit for bit; like those two functions, for the stage's own
+  // thread only (evaluations, which may run on two threads, do not use it).
+  const CorotationalSection& sectionOf(const EvaluationContext& c, int e) const;
+  struct LastSection {
+    bool known = false;
+    ElementNodes nodes;
+    double restLength = 0;
+    BeamStiffness stiffness;
+    CorotationalSection section;
+  };
+  mutable std::vector<LastSection> lastSections_;
 };
 
 }  // namespace pipelay

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "submersion.h"
 #include "vector3.h"
@@ -234,7 +235,7 @@ void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& res
       effective[e] = tension[e] + qb * depth;
     }
   }
-  results.addColumn("effective tension", "N", effective);
+  results.addColumn("effective tension", "N", std::move(effective));
 }
 
 }  // namespace pipelay

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "vector3.h"
 
@@ -259,7 +260,7 @@ void Seabed::addElementResults(const EvaluationContext& c, ElementResults& resul
     perMetre[e] = 0.5 * (force[element.node[0]] / tributary[element.node[0]] +
                          force[element.node[1]] / tributary[element.node[1]]);
   }
-  results.addColumn("seabed reaction", "N/m", perMetre);
+  results.addColumn("seabed reaction", "N/m", std::move(perMetre));
 }
 
 void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>& reactions,
