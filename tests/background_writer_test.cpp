@@ -1,6 +1,7 @@
 // BackgroundWriter: jobs run in order on a thread other than the caller's, wait() returns once
 // they all ran, an exception reaches the caller at the next submit() or wait(), and the
-// destructor waits for the jobs still queued.
+// destructor waits for the jobs still queued. A job runs without anyone waiting for it, whether
+// the thread is looking at its queue by itself (soon after a job) or sleeping (long after).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -33,6 +34,27 @@ TEST(BackgroundWriter, RunsJobsInOrderOnItsOwnThread) {
   EXPECT_EQ(elsewhere, 100);
   EXPECT_EQ(writer.jobsRun(), 100);
   EXPECT_GE(writer.jobSeconds(), 0.02);  // the first job's sleep
+}
+
+// Until `done` is set, or ten seconds (a busy machine may be slow to schedule the thread).
+bool eventually(const std::atomic<bool>& done) {
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done && std::chrono::steady_clock::now() < giveUp)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  return done;
+}
+
+TEST(BackgroundWriter, RunsAJobNobodyWaitsForWhetherItsThreadPollsOrSleeps) {
+  BackgroundWriter writer;
+  for (const auto pause : {std::chrono::milliseconds(0), BackgroundWriter::kPoll * 3,
+                           BackgroundWriter::kBusySpell * 2}) {
+    std::this_thread::sleep_for(pause);  // kBusySpell * 2: past the polling, the thread sleeps
+    std::atomic<bool> ran{false};
+    writer.submit([&] { ran = true; });  // fewer than kWakeAt queued: no wake-up but the sleeper's
+    EXPECT_TRUE(eventually(ran)) << "after a pause of " << pause.count() << " ms";
+  }
+  writer.wait();  // the count moves on after a job returns
+  EXPECT_EQ(writer.jobsRun(), 3);
 }
 
 TEST(BackgroundWriter, AJobsExceptionReachesTheCallerOnceAndTheOtherJobsStillRun) {
