@@ -47,7 +47,7 @@ void appendNumber(std::string& out, int value) { appendNumber(out, static_cast<l
 
 // Writes the pieces, one after the other, to path through path + ".tmp" and a rename: a long
 // stage's history and log go out as they were kept, without first being copied into one string
-// (at 1800 steps that copy, 0.7 MB grown row by row, cost 5 % of the time stepping).
+// (at 1800 steps that copy, 0.7 MB grown row by row, cost 3-4 % of the time stepping).
 void writeFileAtomically(const fs::path& path, const std::vector<std::string_view>& pieces) {
   fs::path temporary = path;
   temporary += ".tmp";
