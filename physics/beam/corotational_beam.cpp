@@ -30,7 +30,8 @@ CorotationalResponse evaluate(const EvaluationContext& c, int e, bool wantTangen
 }
 
 bool sameNodes(const ElementNodes& a, const ElementNodes& b) {
-  return a.x1 == b.x1 && a.x2 == b.x2 && a.q1.coeffs() == b.q1.coeffs() && a.q2.coeffs() == b.q2.coeffs();
+  return a.x1 == b.x1 && a.x2 == b.x2 && a.q1.coeffs() == b.q1.coeffs() &&
+         a.q2.coeffs() == b.q2.coeffs();
 }
 
 // I - P: removes from an element's nodal velocities [v1 w1 v2 w2] their rigid-body part.
