@@ -379,7 +379,8 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
   // model's nodes, connectivity and lines, which the file shows, do not change during a run).
   const fs::path path = fs::path(directory_) / "frames" / name;
   background_.submit([path, &model, frame = last_] {
-    writeFileAtomically(path, vtuText(model, frame->configuration, frame->elements, frame->reactions));
+    writeFileAtomically(path,
+                        vtuText(model, frame->configuration, frame->elements, frame->reactions));
   });
   frames_.emplace_back(loadFactor, relative);
 }

@@ -128,10 +128,10 @@ TEST(WorkerRanges, CoversEveryIndexOnceAndPassesFailuresOn) {
   }
   // A failure in either half reaches the caller, and the worker takes the next loop as usual.
   for (int failing : {0, 1}) {
-    EXPECT_THROW(ranges.run(10, [&](int begin, int) {
-                   if ((begin == 0) == (failing == 0)) throw std::domain_error("element left its range");
-                 }),
-                 std::domain_error);
+    const auto fails = [&](int begin, int) {
+      if ((begin == 0) == (failing == 0)) throw std::domain_error("element left its range");
+    };
+    EXPECT_THROW(ranges.run(10, fails), std::domain_error);
   }
   std::vector<int> visits(4, 0);
   ranges.run(4, [&](int begin, int end) {

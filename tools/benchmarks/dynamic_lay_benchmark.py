@@ -5,7 +5,7 @@
                                                       [--scene VARIANT.yaml]
 
 --scene takes a variant of the scene instead (another solver setting, say, or an older binary's own
-copy of the scene to compare with).
+copy of the scene to compare with); --cores 1|2 passes pipelay's option (one thread or two).
 
 For each mesh the static stages are solved once; then the lay stage is run twice from the
 checkpoint they leave (`--restart ... --from-stage lay`), with lay stages of different length
@@ -87,7 +87,8 @@ def main():
     parser.add_argument("--scene", default=SCENE, help="a variant of the J-lay scene (default: the paper's)")
     parser.add_argument("--elements", type=int, nargs="+", default=[20, 200, 2000])
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
-    parser.add_argument("--cores", choices=["1", "2"], help="pipelay's --cores (default: its own choice)")
+    parser.add_argument("--cores", choices=["1", "2"],
+                        help="pipelay's --cores (default: pipelay's own choice)")
     args = parser.parse_args()
     base = open(args.scene).read()
     cores = ["--cores", args.cores] if args.cores else []
@@ -95,9 +96,9 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         for n in args.elements:
             d1, d2 = (20.0, 180.0) if n <= 200 else (2.0, 12.0)
-            run(args.pipelay, variant(base, n, d1), work, "s%d" % n, cores)  # the static stages, once
-            lay = cores + ["--restart", os.path.join(work, "s%d" % n, "checkpoints", "03_to_vessel_end.h5"),
-                   "--from-stage", "lay"]
+            run(args.pipelay, variant(base, n, d1), work, "s%d" % n, cores)  # the statics, once
+            checkpoint = os.path.join(work, "s%d" % n, "checkpoints", "03_to_vessel_end.h5")
+            lay = cores + ["--restart", checkpoint, "--from-stage", "lay"]
             best1 = best2 = whole = None
             for r in range(args.repeat):
                 w1, t1 = run(args.pipelay, variant(base, n, d1), work, "a%d_%d" % (n, r), lay)
