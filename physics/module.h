@@ -70,7 +70,9 @@ struct EvaluationContext {
   // Rayleigh's stiffness-proportional damping a1 (s) of a dynamic stage: a module with an elastic
   // stiffness (the beam) adds a1 K v for the deformation rate of its elements.
   double stiffnessDamping = 0.0;
-  // Where a loop over nodes or elements may be split between threads (null: one thread).
+  // Where a loop over nodes or elements may be split between threads (null: one thread). Set for
+  // beginStep only: an evaluation is split into parts already, and its second part holds the
+  // worker these ranges would run on (WorkerThread takes one task at a time).
   const ParallelRanges* parallel = nullptr;
 };
 
