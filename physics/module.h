@@ -131,6 +131,12 @@ class PhysicsModule {
   // time the step solves for: a module may prepare what stays fixed during the step (the sea at
   // that time, say). Evaluations at another time must not rely on it.
   virtual void beginStep(const EvaluationContext&) {}
+  // A time step's first Newton iterate: the predicted increments (6 per node) from the step's
+  // start, which a module may correct where it knows the motion better than the integrator's
+  // extrapolation (the seabed: a node on it moves by at most its penetration along the normal).
+  // Only the iterate moves, not the equations: the solution is the same, Newton gets there sooner.
+  virtual void correctPrediction(const EvaluationContext& /*start*/,
+                                 std::vector<double>& /*increment*/) const {}
   // Result columns for output; most modules report nothing.
   virtual void addElementResults(const EvaluationContext&, ElementResults&) const {}
   // Called on a converged state: why it lies outside what the module models faithfully (empty

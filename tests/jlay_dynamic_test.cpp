@@ -122,7 +122,7 @@ TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
   const LayRun r = run(fileText(kScene));
   ASSERT_EQ(r.states.size(), 1800u);  // no step failed for good
   // Newton on every step of the lay stage (the last 1800 reports): few iterations (the scene's
-  // modified Newton takes 1.7, 1.25 of them with a new tangent); the paper needs 2-3 per step.
+  // modified Newton takes 1.6, 1.07 of them with a new tangent); the paper needs 2-3 per step.
   int total = 0, most = 0;
   for (size_t k = r.reports.size() - 1800; k < r.reports.size(); ++k) {
     const int n = static_cast<int>(r.reports[k].iterations.size());

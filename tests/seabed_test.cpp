@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 
+#include "catalogue.h"
 #include "io/scene_reader.h"
 #include "model/build_model.h"
 #include "seabed/seabed.h"
@@ -179,6 +180,56 @@ TEST(Seabed, PipeOnASlopedPlaneIsPushedAlongItsNormal) {
   ASSERT_TRUE(c.touching);
   EXPECT_NEAR(c.force.y() / c.force.z(), -0.05, 1e-12);
   EXPECT_NEAR(c.force.norm(), 1e8 * (0.161925 - normal.dot(Eigen::Vector3d(0, 0, 0.1))), 1e-3);
+}
+
+// A time step's first iterate (PhysicsModule::correctPrediction) on a 5 % cross-slope: a node in
+// contact moves along the plane's normal by at most its penetration, either way, one above the
+// seabed comes down onto it at most, and every other part of the prediction stays: along the
+// plane, rotations, and a normal motion within those bounds.
+TEST(Seabed, PredictionMovesContactNodesAlongTheNormalByAtMostTheirPenetration) {
+  const Scene scene = parseScene(R"(
+sections:
+  - {name: s, outer_diameter: 0.32385, wall_thickness: 0.0175, youngs_modulus: 207.0e9,
+     poisson_ratio: 0.3, density: 7700}
+lines:
+  - {name: pipe, section: s, start: [0, 0, -49.8], end: [40, 0, -49.8], elements: 4}
+environment: {water_depth: 50}
+modules:
+  seabed: {penalty: 1.0e8, plane_point: [0, 0, -50], plane_normal: [0, -0.05, 1]}
+stages:
+  - {name: s, boundary_conditions: [{node: pipe.start, fix: all}]}
+)", "slope.yaml");
+  const Model model = buildModel(scene);
+  Environment environment = scene.environment;
+  const auto seabed = findModule("seabed")->create(scene.modules.front().second, model, environment);
+  const Eigen::Vector3d normal = Eigen::Vector3d(0, -0.05, 1).normalized();
+  const double radius = 0.32385 / 2;
+  // Node 0: 1 mm into the seabed, predicted 4 mm further in; 1: 2 mm above, predicted 5 mm down;
+  // 2: 2 mm above, 1 mm down; 3: 2 mm in, 3 mm up; 4: 2 mm in, 1 mm in.
+  const int nodes = 5;
+  Configuration start = Configuration::reference(model);
+  const double gaps[] = {-1e-3, 2e-3, 2e-3, -2e-3, -2e-3};
+  for (int n = 0; n < nodes; ++n)
+    start.position[n] = Eigen::Vector3d(10 * n, 0, -50) + (radius + gaps[n]) * normal;
+  std::vector<double> increment(6 * nodes);
+  const Eigen::Vector3d sideways(0.03, 0.02, 0);
+  const Eigen::Vector3d along = sideways - normal.dot(sideways) * normal;  // in the plane
+  const double normalParts[] = {-4e-3, -5e-3, -1e-3, 3e-3, -1e-3};
+  for (int n = 0; n < nodes; ++n) {
+    Eigen::Map<Eigen::Vector3d>(increment.data() + 6 * n) = along + normalParts[n] * normal;
+    for (int i = 3; i < 6; ++i) increment[6 * n + i] = 0.1 * i;
+  }
+  const std::vector<double> predicted = increment;
+  const std::vector<int> none;
+  seabed->correctPrediction({model, start, environment, none, 1.0}, increment);
+  const double expected[] = {-1e-3, -2e-3, -1e-3, 2e-3, -1e-3};  // the normal parts to keep
+  for (int n = 0; n < nodes; ++n) {
+    const Eigen::Vector3d d = Eigen::Map<const Eigen::Vector3d>(increment.data() + 6 * n);
+    // 1e-14: round-off of gaps of millimetres at 50 m from the origin.
+    EXPECT_NEAR(normal.dot(d), expected[n], 1e-14) << "node " << n;
+    EXPECT_NEAR((d - normal.dot(d) * normal - along).norm(), 0, 1e-15) << "node " << n;
+    for (int i = 3; i < 6; ++i) EXPECT_EQ(increment[6 * n + i], predicted[6 * n + i]);
+  }
 }
 
 }  // namespace

@@ -23,8 +23,8 @@
 # history.csv of 04_lay holds the top tension, touchdown and the displacements of nodes 3, 7, 10
 # and 19 (the paper's A-D: on the seabed, just above it, ~10 m above it, near the surface).
 #
-# What pipelay gives (2-core EPYC sandbox, Release): 1800 steps, 1.7 Newton iterations per step,
-# 1.25 of them with a new tangent (full Newton: 2.4; paper: 2-3), 0.25 s for the whole run (paper:
+# What pipelay gives (2-core EPYC sandbox, Release): 1800 steps, 1.6 Newton iterations per step,
+# 1.07 of them with a new tangent (full Newton: 2.2; paper: 2-3), 0.23 s for the whole run (paper:
 # about 18 s); top tension 47.8-72.8 kN about the static 59.9 kN; touchdown between nodes 6 and 7
 # (x = -119.2 / -109.2 m); node A (3) stays on the seabed and slides sideways by steps of
 # millimetres (stick-slip), node D (19) heaves 51-54 m above its start. With the waves at 250 deg
@@ -63,8 +63,8 @@ modules:
 solver:
   # Modified Newton, in every stage: a step's first iteration evaluates the tangent; later ones
   # reuse it while its steps contract, and a step converges when the reused tangent's next update
-  # tells an error within the tolerance (README, "Newton"). 1.25 tangents per time step instead of
-  # full Newton's 2.38; the histories differ from full Newton's by about what the tolerance itself
+  # tells an error within the tolerance (README, "Newton"). 1.07 tangents per time step instead of
+  # full Newton's 2.24; the histories differ from full Newton's by about what the tolerance itself
   # allows (tools/dynamic_error_study.py --studies newton).
   newton: modified
 stages:

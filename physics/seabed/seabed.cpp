@@ -178,6 +178,29 @@ NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
                      anchor_[node], axial_[node], lateral_[node]);
 }
 
+void Seabed::correctPrediction(const EvaluationContext& start, std::vector<double>& increment) const {
+  // A node resting on the penalty springs is a mode far above what the time step resolves (2 pi
+  // sqrt(m / p) = 0.02 s in the dynamic J-lay, against dt = 0.1 s). HHT damps such a mode by
+  // (1 + alpha) / (1 - alpha) per step with alternating sign, so the normal velocity and
+  // acceleration of a node that barely touches alternate from step to step, and the
+  // constant-acceleration predictor puts it up to a millimetre into the seabed or above it, where
+  // it settles within microns: 1e5 N of penalty force at the first iterate, whose Newton step
+  // overshoots and takes two or three new tangents more (a sixth of the J-lay's steps). Along the
+  // normal such a node moves by its contact force's change over the penalty: by its penetration
+  // when the force doubles or the node lifts off. So a node in contact is predicted to move along
+  // the normal by at most its penetration, either way (its smooth motion, microns on a mesh of
+  // 1 m elements, stays), and one above the seabed to come down onto it at most.
+  for (int node = 0; node < start.model.nodeCount(); ++node) {
+    const Eigen::Vector3d& x = start.configuration.position[node];
+    const SeabedSurface::Plane plane = surface_.planeUnder(x);
+    const double gap = plane.normal.dot(x - plane.point) - radius_[node];
+    Eigen::Map<Eigen::Vector3d> d(increment.data() + 6 * node);
+    const double normal = plane.normal.dot(d);
+    const double kept = gap < 0 ? std::clamp(normal, gap, -gap) : std::max(normal, -gap);
+    d += (kept - normal) * plane.normal;
+  }
+}
+
 void Seabed::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   // Each node of the elements in play once. The marks are per thread and kept from call to call,
   // only this call's nodes cleared, as in the hydrodynamics module: no allocation per evaluation.

@@ -79,6 +79,9 @@ class Seabed : public PhysicsModule {
   std::string name() const override { return "seabed"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
   bool actsAtStepEnd() const override { return true; }  // contact: see PhysicsModule
+  // The predictor of a time step moves a node in contact along the seabed's normal by at most its
+  // penetration, and one above it down to the seabed at most (see seabed.cpp).
+  void correctPrediction(const EvaluationContext& start, std::vector<double>& increment) const override;
   void commit(const EvaluationContext& context) override;
   // The friction anchors and directions of every node.
   void saveState(ModuleState& state) const override;

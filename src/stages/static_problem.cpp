@@ -161,6 +161,13 @@ void StaticProblem::assembleStepEnd(const EvaluationContext& context, Part& part
   }
 }
 
+void StaticProblem::correctPrediction(std::vector<double>& predictor) const {
+  const EvaluationContext context{model_, start_, environment_, localElements_,
+                                  moduleLoadFactor_, 0.0, stepTime(), stiffnessDamping_};
+  for (const auto& module : modules_)
+    if (active(*module)) module->correctPrediction(context, predictor);
+}
+
 std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* predictor,
                                                     bool predictPrescribed) const {
   std::vector<double> x(kDofPerNode * map_.graph.ownedCount(), 0.0);

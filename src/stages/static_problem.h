@@ -115,6 +115,9 @@ class StaticProblem : public NonlinearProblem {
   // "increment = prescribed value", are linear: Newton's first iteration meets them exactly).
   std::vector<double> initialIncrement(const std::vector<double>* predictor,
                                        bool predictPrescribed = false) const;
+  // The modules' corrections of a predictor (6 per global node) from the step's start
+  // (PhysicsModule::correctPrediction); after setStep.
+  void correctPrediction(std::vector<double>& predictor) const;
   // Why a converged state is not acceptable, from every module (empty when it is). Collective.
   std::string checkConverged(const Configuration& configuration) const;
   // Why a converged increment (6 values per global node) is not acceptable: a prescribed DOF it
