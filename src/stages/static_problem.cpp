@@ -590,6 +590,12 @@ ElementResults StaticProblem::elementResults(const Configuration& configuration)
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
   ElementResults results;
+  // Room for every module's columns (the beam's six and two more): grown from empty, the three
+  // vectors took a dozen allocations per time step.
+  constexpr size_t kColumns = 16;
+  results.names.reserve(kColumns);
+  results.units.reserve(kColumns);
+  results.values.reserve(kColumns);
   for (const auto& module : modules_)
     if (active(*module)) module->addElementResults(context, results);
   return results;
