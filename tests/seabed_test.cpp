@@ -186,22 +186,29 @@ TEST(Seabed, PipeOnASlopedPlaneIsPushedAlongItsNormal) {
 // contact moves along the plane's normal by at most its penetration, either way, one above the
 // seabed comes down onto it at most, and every other part of the prediction stays: along the
 // plane, rotations, and a normal motion within those bounds.
-TEST(Seabed, PredictionMovesContactNodesAlongTheNormalByAtMostTheirPenetration) {
-  const Scene scene = parseScene(R"(
+// The slope scene of the prediction tests: `elements` elements over 40 m.
+Scene slopeScene(int elements) {
+  return parseScene(R"(
 sections:
   - {name: s, outer_diameter: 0.32385, wall_thickness: 0.0175, youngs_modulus: 207.0e9,
      poisson_ratio: 0.3, density: 7700}
 lines:
-  - {name: pipe, section: s, start: [0, 0, -49.8], end: [40, 0, -49.8], elements: 4}
+  - {name: pipe, section: s, start: [0, 0, -49.8], end: [40, 0, -49.8], elements: )" +
+                        std::to_string(elements) + R"(}
 environment: {water_depth: 50}
 modules:
   seabed: {penalty: 1.0e8, plane_point: [0, 0, -50], plane_normal: [0, -0.05, 1]}
 stages:
   - {name: s, boundary_conditions: [{node: pipe.start, fix: all}]}
 )", "slope.yaml");
+}
+
+TEST(Seabed, PredictionMovesContactNodesAlongTheNormalByAtMostTheirPenetration) {
+  const Scene scene = slopeScene(4);  // 10 m elements: 12 EI / L^3 = 4.9e5 N/m, below the penalty
   const Model model = buildModel(scene);
   Environment environment = scene.environment;
-  const auto seabed = findModule("seabed")->create(scene.modules.front().second, model, environment);
+  const auto seabed =
+      findModule("seabed")->create(scene.modules.front().second, model, environment);
   const Eigen::Vector3d normal = Eigen::Vector3d(0, -0.05, 1).normalized();
   const double radius = 0.32385 / 2;
   // Node 0: 1 mm into the seabed, predicted 4 mm further in; 1: 2 mm above, predicted 5 mm down;
@@ -230,6 +237,26 @@ stages:
     EXPECT_NEAR((d - normal.dot(d) * normal - along).norm(), 0, 1e-15) << "node " << n;
     for (int i = 3; i < 6; ++i) EXPECT_EQ(increment[6 * n + i], predicted[6 * n + i]);
   }
+}
+
+// Where the pipe's bending is stiffer than the penalty (0.1 m elements: 12 EI / L^3 = 4.9e11 N/m
+// against 1e8), it carries the nodes' normal motion: the prediction stays as it is, a node in
+// contact predicted 4 mm deeper included.
+TEST(Seabed, PredictionStaysWhereThePipesBendingIsStifferThanThePenalty) {
+  const Scene scene = slopeScene(400);
+  const Model model = buildModel(scene);
+  Environment environment = scene.environment;
+  const auto seabed =
+      findModule("seabed")->create(scene.modules.front().second, model, environment);
+  const Eigen::Vector3d normal = Eigen::Vector3d(0, -0.05, 1).normalized();
+  Configuration start = Configuration::reference(model);
+  start.position[200] = Eigen::Vector3d(20, 0, -50) + (0.32385 / 2 - 1e-3) * normal;
+  std::vector<double> increment(6 * model.nodeCount(), 0.0);
+  Eigen::Map<Eigen::Vector3d>(increment.data() + 6 * 200) = -4e-3 * normal;
+  const std::vector<double> predicted = increment;
+  const std::vector<int> none;
+  seabed->correctPrediction({model, start, environment, none, 1.0}, increment);
+  EXPECT_EQ(increment, predicted);
 }
 
 }  // namespace

@@ -125,6 +125,7 @@ NodeContact nodeContact(const Eigen::Vector3d& x, const SeabedSurface& seabed, d
 Seabed::Seabed(const ModuleParameters& p, const Model& model, const Environment& environment)
     : penalty_(p.number("penalty")),
       radius_(model.nodeCount(), 0.0),
+      onItsSpring_(model.nodeCount(), 0),
       anchor_(model.referencePosition),
       axial_(model.nodeCount()),
       lateral_(model.nodeCount()) {
@@ -153,9 +154,15 @@ Seabed::Seabed(const ModuleParameters& p, const Model& model, const Environment&
       throw std::invalid_argument("modules.seabed: a flat seabed needs environment.water_depth");
     surface_ = SeabedSurface::flat(environment.surfaceLevel - environment.waterDepth);
   }
-  for (const BeamElement& e : model.elements)
-    for (int node : e.node)
-      radius_[node] = std::max(radius_[node], 0.5 * model.sections[e.section].outerDiameter);
+  std::vector<double> bending(model.nodeCount(), 0.0);  // per node: 12 EI / L^3, stiffest element
+  for (const BeamElement& e : model.elements) {
+    const PipeSection& section = model.sections[e.section];
+    for (int node : e.node) {
+      radius_[node] = std::max(radius_[node], 0.5 * section.outerDiameter);
+      bending[node] = std::max(bending[node], 12 * section.EI / std::pow(e.restLength, 3));
+    }
+  }
+  for (int n = 0; n < model.nodeCount(); ++n) onItsSpring_[n] = penalty_ > bending[n];
   const Configuration reference = Configuration::reference(model);
   const std::vector<int> none;
   const EvaluationContext context{model, reference, environment, none, 1.0};
@@ -179,18 +186,23 @@ NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
 }
 
 void Seabed::correctPrediction(const EvaluationContext& start, std::vector<double>& increment) const {
-  // A node resting on the penalty springs is a mode far above what the time step resolves (2 pi
-  // sqrt(m / p) = 0.02 s in the dynamic J-lay, against dt = 0.1 s). HHT damps such a mode by
-  // (1 + alpha) / (1 - alpha) per step with alternating sign, so the normal velocity and
-  // acceleration of a node that barely touches alternate from step to step, and the
-  // constant-acceleration predictor puts it up to a millimetre into the seabed or above it, where
-  // it settles within microns: 1e5 N of penalty force at the first iterate, whose Newton step
-  // overshoots and takes two or three new tangents more (a sixth of the J-lay's steps). Along the
-  // normal such a node moves by its contact force's change over the penalty: by its penetration
-  // when the force doubles or the node lifts off. So a node in contact is predicted to move along
-  // the normal by at most its penetration, either way (its smooth motion, microns on a mesh of
-  // 1 m elements, stays), and one above the seabed to come down onto it at most.
+  // A node whose penalty spring is stiffer than the pipe's bending over its elements (12 EI / L^3:
+  // 4.9e5 N/m for the 10 m elements of the dynamic J-lay against its 1e8) moves on that spring
+  // alone, in a mode far above what the time step resolves (2 pi sqrt(m / p) = 0.02 s against
+  // dt = 0.1 s). HHT damps such a mode by (1 + alpha) / (1 - alpha) per step with alternating
+  // sign, so the normal velocity and acceleration of a node that barely touches alternate from
+  // step to step, and the constant-acceleration predictor puts it up to a millimetre into the
+  // seabed or above it, where it settles within microns: 1e5 N of penalty force at the first
+  // iterate, whose Newton step overshoots and takes two or three new tangents more (a sixth of the
+  // J-lay's steps). Along the normal such a node moves by its contact force's change over the
+  // penalty: by its penetration when the force doubles or the node lifts off. So it is predicted
+  // to move along the normal by at most its penetration, either way, in contact, and to come down
+  // onto the seabed at most from above it. Where the pipe's bending is the stiffer (1 m elements
+  // and shorter in the J-lay), the bending carries a node's normal motion, smoothly, and the
+  // prediction stays: bounded there, it cost the 10^4-element J-lay (2 cm) a new tangent more
+  // per step.
   for (int node = 0; node < start.model.nodeCount(); ++node) {
+    if (!onItsSpring_[node]) continue;
     const Eigen::Vector3d& x = start.configuration.position[node];
     const SeabedSurface::Plane plane = surface_.planeUnder(x);
     const double gap = plane.normal.dot(x - plane.point) - radius_[node];

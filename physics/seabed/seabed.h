@@ -79,8 +79,9 @@ class Seabed : public PhysicsModule {
   std::string name() const override { return "seabed"; }
   void addContributions(const EvaluationContext& context, ContributionSink& sink) const override;
   bool actsAtStepEnd() const override { return true; }  // contact: see PhysicsModule
-  // The predictor of a time step moves a node in contact along the seabed's normal by at most its
-  // penetration, and one above it down to the seabed at most (see seabed.cpp).
+  // Where the penalty is stiffer than the pipe's bending, the predictor of a time step moves a
+  // node in contact along the seabed's normal by at most its penetration, and one above it down to
+  // the seabed at most (see seabed.cpp).
   void correctPrediction(const EvaluationContext& start, std::vector<double>& increment) const override;
   void commit(const EvaluationContext& context) override;
   // The friction anchors and directions of every node.
@@ -103,6 +104,8 @@ class Seabed : public PhysicsModule {
   double penalty_;
   FrictionCoefficients mu_;
   std::vector<double> radius_;                      // per node: outer radius of its pipe
+  // Per node: whether the penalty is stiffer than the pipe's bending there (correctPrediction).
+  std::vector<char> onItsSpring_;
   std::vector<Eigen::Vector3d> anchor_, axial_, lateral_;  // per node: friction history
 };
 
