@@ -182,10 +182,6 @@ TEST(Seabed, PipeOnASlopedPlaneIsPushedAlongItsNormal) {
   EXPECT_NEAR(c.force.norm(), 1e8 * (0.161925 - normal.dot(Eigen::Vector3d(0, 0, 0.1))), 1e-3);
 }
 
-// A time step's first iterate (PhysicsModule::correctPrediction) on a 5 % cross-slope: a node in
-// contact moves along the plane's normal by at most its penetration, either way, one above the
-// seabed comes down onto it at most, and every other part of the prediction stays: along the
-// plane, rotations, and a normal motion within those bounds.
 // The slope scene of the prediction tests: `elements` elements over 40 m.
 Scene slopeScene(int elements) {
   return parseScene(R"(
@@ -203,6 +199,10 @@ stages:
 )", "slope.yaml");
 }
 
+// A time step's first iterate (PhysicsModule::correctPrediction) on a 5 % cross-slope: a node in
+// contact moves along the plane's normal by at most its penetration, either way, one above the
+// seabed comes down onto it at most, and every other part of the prediction stays: along the
+// plane, rotations, and a normal motion within those bounds.
 TEST(Seabed, PredictionMovesContactNodesAlongTheNormalByAtMostTheirPenetration) {
   const Scene scene = slopeScene(4);  // 10 m elements: 12 EI / L^3 = 4.9e5 N/m, below the penalty
   const Model model = buildModel(scene);

@@ -19,6 +19,8 @@
 //    mu p (5e7 N/m) is such a case; d_m of a few mm keeps the stick stiffness below the inertia.
 //  - Anchors are history: they move only when a step is accepted (commit), so a rejected, cut-back
 //    step starts again from the same anchors.
+//  - A time step's first iterate: where the penalty is stiffer than the pipe's bending, a node in
+//    contact is predicted to move along the normal by at most its penetration (correctPrediction).
 #pragma once
 
 #include <Eigen/Dense>

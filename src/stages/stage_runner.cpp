@@ -498,8 +498,8 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     for (int n = 0; n < model_.nodeCount(); ++n)
       Eigen::Map<Vector6d>(predictor.data() + 6 * n) =
           h * configuration_.velocity[n] + 0.5 * h * h * configuration_.acceleration[n];
-    // Then the modules correct it where they know better: a node on the seabed does not sink into
-    // it or leave it by more than its penetration (Seabed::correctPrediction).
+    // Then the modules correct it where they know better: a node on the seabed's stiff springs
+    // does not sink into it or leave it by more than its penetration (Seabed::correctPrediction).
     problem_.correctPrediction(predictor);
     std::vector<double> x = problem_.initialIncrement(&predictor, true);
     SolveReport report = solver_->solve(x);
