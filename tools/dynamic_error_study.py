@@ -25,7 +25,11 @@ reference run of the same study:
     without the moments, buoyancy without the area-mismatch force, no added mass.
 Per variant it reports the largest difference from the reference over the record, in kN and as a
 share of the reference's range (max - min over the record), of the top tension and of the
-touchdown x; the largest distance between the displacements of the node at 100 m (node C); the
+touchdown x, and the top tension's root-mean-square difference after the sea's ramp-in (rms*:
+the largest difference may be one event; the time step's is in the first 20 s, where the start
+of the lay rings at 3.7 Hz, +-7 kN at 0.0125 s, which steps of 0.025 s and longer damp away.
+After the ramp the rms difference stays at 0.26-0.27 kN from 0.1 down to 0.025 s, 0.4 kN at
+0.4 s: what the reference's step keeps of that ringing, HHT's alpha = -0.3 damps at the others); the largest distance between the displacements of the node at 100 m (node C); the
 run's wall time (the whole process: start-up, static stages, lay) and pipelay's own `time total`;
 the accepted steps of the lay, its Newton iterations per step and the solves that failed and were
 cut back. With --duration the lay stage is shortened (a quick run); the errors are then over that
@@ -178,8 +182,8 @@ def on_grid(history, grid):
     return rows
 
 
-def errors(result, reference, grid):
-    """Largest differences from the reference over the times both have."""
+def errors(result, reference, grid, ramp):
+    """Largest differences from the reference over the times both have; rms ones after the ramp."""
     mine, ref = on_grid(result["history"], grid), on_grid(reference["history"], grid)
     common = sorted(set(mine) & set(ref))
     found = {"times": len(common)}
@@ -188,6 +192,9 @@ def errors(result, reference, grid):
         error = max(abs(mine[k][column] - ref[k][column]) for k in common)
         span = max(values) - min(values)
         found[key] = error
+        settled = [k for k in common if k * grid > ramp] or common
+        found[key + "_rms"] = math.sqrt(sum((mine[k][column] - ref[k][column]) ** 2 for k in settled) /
+                                        len(settled))
         found[key + "_relative"] = error / span if span > 0 else float("nan")
     a, b = result["node"], reference["node"]
     found["node"] = max(math.sqrt(sum((mine[k]["%s_u%s_m" % (a, c)] - ref[k]["%s_u%s_m" % (b, c)]) ** 2
@@ -201,15 +208,15 @@ def print_table(name, rows, reference_label, reference):
     print("\n%s (reference: %s, wall %.2f s, pipelay total %.2f s; top tension %.2f-%.2f kN, "
           "touchdown x %.2f-%.2f m)" % (name, reference_label, reference["wall"], reference["total"],
                                          min(tension), max(tension), min(touchdown), max(touchdown)))
-    print("%-30s %10s %7s %10s %7s %9s %8s %6s %8s %6s %6s %4s" % (
-        "variant", "tension kN", "of rng", "TDP x m", "of rng", "C |du| m", "wall s", "/ref", "total s",
-        "steps", "it/st", "cut"))
+    print("%-30s %10s %7s %9s %10s %7s %9s %8s %6s %8s %6s %6s %4s" % (
+        "variant", "tension kN", "of rng", "rms* kN", "TDP x m", "of rng", "C |du| m", "wall s", "/ref",
+        "total s", "steps", "it/st", "cut"))
     for label, result, error in rows:
         if "failed" in result:
             print("%-30s failed after %.2f s: %s" % (label, result["wall"], result["failed"]))
             continue
-        print("%-30s %10.4g %6.2g%% %10.4g %6.2g%% %9.3g %8.2f %6.2f %8.2f %6d %6.2f %4d" % (
-            label, error["tension"], 100 * error["tension_relative"], error["touchdown"],
+        print("%-30s %10.4g %6.2g%% %9.3g %10.4g %6.2g%% %9.3g %8.2f %6.2f %8.2f %6d %6.2f %4d" % (
+            label, error["tension"], 100 * error["tension_relative"], error["tension_rms"], error["touchdown"],
             100 * error["touchdown_relative"], error["node"], result["wall"], result["wall"] / reference["wall"],
             result["total"],
             result["steps"], result["iterations"], result["cut"]))
@@ -228,6 +235,8 @@ def main():
     base = open(SCENE).read()
     base = re.sub(r"duration: 180\b", "duration: %g" % args.duration, base, count=1)
     print("%s, lay stage %g s, %s" % (os.path.relpath(SCENE, ROOT), args.duration, args.pipelay))
+    given = re.search(r"ramp: ([0-9.eE+-]+)", base)
+    ramp = float(given.group(1)) if given else 0.0  # the sea's ramp-in, s
     series = {}
     with tempfile.TemporaryDirectory(prefix="pipelay_error_study_") as work:
         for name in args.studies:
@@ -239,7 +248,8 @@ def main():
             rows = []
             for i, (label, text) in enumerate(variants):
                 result = run(args.pipelay, text, work, "%s_%d" % (name, i))
-                rows.append((label, result, None if "failed" in result else errors(result, reference, grid)))
+                rows.append((label, result,
+                             None if "failed" in result else errors(result, reference, grid, ramp)))
             print_table(name, rows, reference_label, reference)
             series[name] = [(result["wall"], error) for _, result, error in rows if error]
 
