@@ -21,10 +21,19 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 Eigen::Quaterniond rotationQuaternion(const Eigen::Vector3d& theta) {
   const double angle = theta.norm();
-  // sin(a/2)/a by its series below 1e-4, where the quotient loses digits.
   const double half = 0.5 * angle;
-  const double s = angle < 1e-4 ? 0.5 - angle * angle / 48.0 : std::sin(half) / angle;
-  return Eigen::Quaterniond(std::cos(half), s * theta.x(), s * theta.y(), s * theta.z());
+  double c, s;
+  if (angle < 1e-4) {
+    // sin(a/2)/a and cos(a/2) by their series, where the quotient loses digits (both exact to
+    // round-off: the next terms are below 1e-19).
+    c = 1 - 0.5 * half * half;
+    s = 0.5 - angle * angle / 48.0;
+  } else {
+    // One call for both (rotations are composed at every node in every evaluation).
+    ::sincos(half, &s, &c);
+    s /= angle;
+  }
+  return Eigen::Quaterniond(c, s * theta.x(), s * theta.y(), s * theta.z());
 }
 
 Eigen::Matrix3d rotationMatrix(const Eigen::Vector3d& theta) {
