@@ -307,7 +307,7 @@ std::map<StageRunner::LoadKey, Vector6d> StageRunner::stageLoads(const StageSpec
 
 bool StageRunner::accept(const std::vector<double>& increment, SolveReport& report,
                          Configuration& next) {
-  next = problem_.applyIncrement(increment);
+  problem_.applyIncrement(increment, next);
   const std::string missed = problem_.missedPrescribed(increment);  // collective
   const std::string rejected = problem_.checkConverged(next);       // collective
   const std::string& reason = missed.empty() ? rejected : missed;
@@ -474,6 +474,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
   problem_.setTimeStep(&step);
   const double interval = stage.checkpointInterval;
   bool stopped = false;  // by stop_when
+  Configuration next;  // each accepted step's end state
   while (t < stage.duration * (1 - 1e-12)) {
     const double h = std::min(dt, stage.duration - t);
     const double lambda = (t + h) / stage.duration;
@@ -507,7 +508,6 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     timers_.add("solver evaluate", report.evaluateSeconds);
     ++attempt;
     std::vector<double> increment;
-    Configuration next;
     if (report.converged) {
       increment = allGather(x);
       accept(increment, report, next);
@@ -528,7 +528,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     }
     problem_.newmarkRates(increment, next);
     next.time = step.time;
-    configuration_ = std::move(next);
+    std::swap(configuration_, next);  // next keeps the old state's storage for the next step
     problem_.commit(configuration_);
     if (options.onStep) options.onStep(configuration_);
     step.previousForce = problem_.endForce(x, configuration_);

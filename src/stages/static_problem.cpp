@@ -194,13 +194,18 @@ void StaticProblem::startDisplacement(double* owned) const {
 }
 
 Configuration StaticProblem::applyIncrement(const std::vector<double>& increment) const {
-  Configuration c = start_;
+  Configuration c;
+  applyIncrement(increment, c);
+  return c;
+}
+
+void StaticProblem::applyIncrement(const std::vector<double>& increment, Configuration& c) const {
+  c = start_;  // into c's own storage when it has the size already
   for (int n = 0; n < model_.nodeCount(); ++n) {
     const Eigen::Map<const Vector6d> d(increment.data() + 6 * n);
     c.position[n] += d.head<3>();
     c.rotation[n] = (rotationQuaternion(d.tail<3>()) * start_.rotation[n]).normalized();
   }
-  return c;
 }
 
 void StaticProblem::gather(const Configuration& trial, Part& part, double* residual,

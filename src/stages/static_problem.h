@@ -127,6 +127,7 @@ class StaticProblem : public NonlinearProblem {
   std::string missedPrescribed(const std::vector<double>& increment) const;
   // start (+) increment for every node; increment holds 6 values per global node.
   Configuration applyIncrement(const std::vector<double>& increment) const;
+  void applyIncrement(const std::vector<double>& increment, Configuration& into) const;
   // Support reactions (force, moment) per global node at a configuration: the residual of the
   // equations of the prescribed DOF, zero elsewhere. Collective.
   // `force`: F at that configuration when the caller has it (owned rows).
