@@ -111,23 +111,24 @@ double* ownedValues(NOX::Thyra::Vector& v) {
 }
 
 // sum_i (sum_k c_k v_k[i])^2 over n values, k in index order. The term count is a template argument
-// so that the inner loop unrolls (a runtime count cost ~30 instructions per value).
+// so that the inner loop unrolls (a runtime count cost ~30 instructions per value). Four partial
+// sums, over i mod 4, added at the end: one running sum waits for each addition before the next
+// (four cycles a value, a norm of a 20-element model's 126 values 0.17 us, 1 % of a time step).
 template <int Terms>
 double squaredCombination(const double* const* v, const double* c, size_t n) {
-  double sum = 0;
+  double sum[4] = {0, 0, 0, 0};
   for (size_t i = 0; i < n; ++i) {
     double value = c[0] * v[0][i];
     for (int k = 1; k < Terms; ++k) value += c[k] * v[k][i];
-    sum += value * value;
+    sum[i % 4] += value * value;
   }
-  return sum;
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
 }
 
 // |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
 // the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
 // cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
-// The sum runs in index order like Tpetra's own norm2 (whose bits it matches but for the fused
-// multiply-adds of an x86-64-v3 build).
+// Its bits may differ from Tpetra's own norm2 (one sum in index order) in the last place.
 double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
   constexpr size_t kMaxTerms = 3;
   const double* values[kMaxTerms] = {};
