@@ -388,6 +388,7 @@ void StageRunner::recordHistory(const StageSpec& stage, const std::vector<Vector
     writer->setHistoryColumns(names);
   }
   std::vector<double> values;
+  values.reserve(figures.size() + 3 * stage.history.size());
   for (const SummaryLine& f : figures) values.push_back(f.value);
   for (const NodeRef& ref : stage.history)
     for (int n : nodes(ref))
@@ -472,6 +473,9 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
         if (prescribed[n][i]) configuration_.acceleration[n][i] = prescribedAcceleration[n][i];
   }
   problem_.setTimeStep(&step);
+  // One report per accepted step: room for the stage's steps at its time step (each report moved
+  // on growth had cost 1 % of a J-lay step).
+  reports_.reserve(reports_.size() + static_cast<size_t>(std::ceil((stage.duration - t) / dt)) + 1);
   const double interval = stage.checkpointInterval;
   bool stopped = false;  // by stop_when
   Configuration next;  // each accepted step's end state
