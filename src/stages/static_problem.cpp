@@ -227,12 +227,15 @@ void StaticProblem::gather(const Configuration& trial, Part& part, double* resid
     part.chunk.assign(part.elements.begin() + first, part.elements.begin() + first + count);
     const EvaluationContext chunkContext = evaluationContext(trial, part.chunk);
     part.sums.begin(model_, part.chunk.data(), static_cast<int>(count));
+    // One clock reading between two modules ends the one and starts the next.
+    auto last = std::chrono::steady_clock::now();
     for (size_t m = 0; m < modules_.size(); ++m) {
       if (!active(*modules_[m]) || !chunked(*modules_[m])) continue;
-      const auto start = std::chrono::steady_clock::now();
       part.sums.nextModule();
       modules_[m]->addContributions(chunkContext, part.sums);
-      seconds[m] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto now = std::chrono::steady_clock::now();
+      seconds[m] += std::chrono::duration<double>(now - last).count();
+      last = now;
     }
     part.sums.flush();
   }
