@@ -116,13 +116,21 @@ double* ownedValues(NOX::Thyra::Vector& v) {
 // (four cycles a value, a norm of a 20-element model's 126 values 0.17 us, 1 % of a time step).
 template <int Terms>
 double squaredCombination(const double* const* v, const double* c, size_t n) {
-  double sum[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < n; ++i) {
+  const auto square = [&](size_t i) {
     double value = c[0] * v[0][i];
     for (int k = 1; k < Terms; ++k) value += c[k] * v[k][i];
-    sum[i % 4] += value * value;
+    return value * value;
+  };
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += square(i);
+    s1 += square(i + 1);
+    s2 += square(i + 2);
+    s3 += square(i + 3);
   }
-  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (; i < n; ++i) s0 += square(i);
+  return (s0 + s1) + (s2 + s3);
 }
 
 // |sum_k c_k v_k|_2 over all ranks for NOX vectors over Tpetra, in one pass over their owned values:
