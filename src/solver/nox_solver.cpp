@@ -437,9 +437,10 @@ class TimedGroup : public NOX::Thyra::Group {
 
   // NOX's own vector operations go through Thyra and Kokkos: ~10k instructions for an update or a
   // norm of a few hundred values, where the arithmetic is a few hundred. These two, called several
-  // times per Newton iteration, do the same arithmetic in place, in the same order (the same bits
-  // but for fused multiply-adds, and exactly for full steps). A group with scaling vectors (none
-  // here) also updates its scaled solution: NOX's own computeX then.
+  // times per Newton iteration, do the same arithmetic in place: the update in the same order (the
+  // same bits but for fused multiply-adds, and exactly for full steps), the norm in four partial
+  // sums (squaredCombination). A group with scaling vectors (none here) also updates its scaled
+  // solution: NOX's own computeX then.
   void computeX(const NOX::Abstract::Group& grp, const NOX::Abstract::Vector& d,
                 double step) override {
     reusedStepHere_ = takeReusedStep_ = false;
