@@ -61,6 +61,15 @@ SeabedSurface::Plane SeabedSurface::planeUnder(const Eigen::Vector3d& x) const {
   return {point, (Eigen::Vector3d::UnitZ() - dzds * direction_).normalized()};
 }
 
+namespace {
+
+// How far the surface of a pipe of that radius around x is above the plane: negative in contact.
+double gapOf(const SeabedSurface::Plane& plane, const Eigen::Vector3d& x, double radius) {
+  return dot3(plane.normal, x - plane.point) - radius;
+}
+
+}  // namespace
+
 // Written out with its derivative (what dual numbers over x gave, without their arithmetic on
 // constants' zero gradients). d(.) below is the gradient with respect to x.
 NodeContact nodeContact(const Eigen::Vector3d& x, const SeabedSurface& seabed, double penalty,
@@ -69,7 +78,7 @@ NodeContact nodeContact(const Eigen::Vector3d& x, const SeabedSurface& seabed, d
   NodeContact out;
   const SeabedSurface::Plane plane = seabed.planeUnder(x);
   const Eigen::Vector3d& n = plane.normal;
-  const double gap = dot3(n, x - plane.point) - radius;  // d(gap) = n
+  const double gap = gapOf(plane, x, radius);  // d(gap) = n
   if (gap >= 0) return out;
 
   // In contact: the penalty force along the normal, -p * gap.
@@ -205,7 +214,7 @@ void Seabed::correctPrediction(const EvaluationContext& start, std::vector<doubl
     if (!onItsSpring_[node]) continue;
     const Eigen::Vector3d& x = start.configuration.position[node];
     const SeabedSurface::Plane plane = surface_.planeUnder(x);
-    const double gap = plane.normal.dot(x - plane.point) - radius_[node];
+    const double gap = gapOf(plane, x, radius_[node]);
     Eigen::Map<Eigen::Vector3d> d(increment.data() + 6 * node);
     const double normal = plane.normal.dot(d);
     const double kept = gap < 0 ? std::clamp(normal, gap, -gap) : std::max(normal, -gap);

@@ -112,8 +112,9 @@ double* ownedValues(NOX::Thyra::Vector& v) {
 
 // sum_i (sum_k c_k v_k[i])^2 over n values, k in index order. The term count is a template argument
 // so that the inner loop unrolls (a runtime count cost ~30 instructions per value). Four partial
-// sums, over i mod 4, added at the end: one running sum waits for each addition before the next
-// (four cycles a value, a norm of a 20-element model's 126 values 0.17 us, 1 % of a time step).
+// sums, each over every fourth value (the remainder into the first), added at the end: one running
+// sum waits for each addition before the next (four cycles a value, a norm of a 20-element model's
+// 126 values 0.17 us, 1 % of a time step).
 template <int Terms>
 double squaredCombination(const double* const* v, const double* c, size_t n) {
   const auto square = [&](size_t i) {

@@ -83,9 +83,7 @@ void StaticProblem::setStep(const Configuration& start, double moduleLoadFactor,
   moduleLoadFactor_ = moduleLoadFactor;
   constraints_ = std::move(constraints);
   loads_ = std::move(loads);
-  const EvaluationContext context{model_, start_, environment_, localElements_,
-                                  moduleLoadFactor_, 0.0, stepTime(), stiffnessDamping_,
-                                  ranges_.get()};
+  const EvaluationContext context = startContext(ranges_.get());
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!active(*modules_[m])) continue;
     ScopedTimer timer(*moduleTime_[m]);
@@ -161,9 +159,13 @@ void StaticProblem::assembleStepEnd(const EvaluationContext& context, Part& part
   }
 }
 
+EvaluationContext StaticProblem::startContext(const ParallelRanges* parallel) const {
+  return {model_, start_, environment_, localElements_, moduleLoadFactor_,
+          0.0, stepTime(), stiffnessDamping_, parallel};
+}
+
 void StaticProblem::correctPrediction(std::vector<double>& predictor) const {
-  const EvaluationContext context{model_, start_, environment_, localElements_,
-                                  moduleLoadFactor_, 0.0, stepTime(), stiffnessDamping_};
+  const EvaluationContext context = startContext(nullptr);
   for (const auto& module : modules_)
     if (active(*module)) module->correctPrediction(context, predictor);
 }

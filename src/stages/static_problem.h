@@ -176,6 +176,8 @@ class StaticProblem : public NonlinearProblem {
   // What the modules are evaluated at in a step: `trial`, the given elements, the step's time and
   // load factor, and in a time step Newmark's velocity factor.
   EvaluationContext evaluationContext(const Configuration& trial, const std::vector<int>& elements) const;
+  // The step's start, as beginStep and correctPrediction see it (loops on `parallel` when given).
+  EvaluationContext startContext(const ParallelRanges* parallel) const;
   double velocityFactor() const;  // gamma / (beta dt) in a time step, else 0
   // The part S of F of the modules that act at a time step's end (PhysicsModule::actsAtStepEnd),
   // a part's rows of it into `residual` (owned rows).
