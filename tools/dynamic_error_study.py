@@ -29,7 +29,12 @@ touchdown x, and the top tension's root-mean-square difference after the sea's r
 the largest difference may be one event; the time step's is in the first 20 s, where the start
 of the lay rings at 3.7 Hz, +-7 kN at 0.0125 s, which steps of 0.025 s and longer damp away.
 After the ramp the rms difference stays at 0.26-0.27 kN from 0.1 down to 0.025 s, 0.4 kN at
-0.4 s: what the reference's step keeps of that ringing, HHT's alpha = -0.3 damps at the others); the largest distance between the displacements of the node at 100 m (node C); the
+0.4 s: what the reference's step keeps of that ringing, HHT's alpha = -0.3 damps at the others);
+the same rms difference in the waves' band ("band": both top tensions averaged over 1.2 s about
+each compared time, which keeps the waves' 5-20 s periods and takes that ringing down to 7 %):
+for the time step it falls as dt^2 (0.22, 0.088, 0.024 kN at 0.4, 0.2, 0.1 s) to the
+reference's own 0.016-0.019 kN at 0.05 and 0.025 s; the largest distance between the
+displacements of the node at 100 m (node C); the
 run's wall time (the whole process: start-up, static stages, lay) and pipelay's own `time total`;
 the accepted steps of the lay, its Newton iterations per step and the solves that failed and were
 cut back. With --duration the lay stage is shortened (a quick run); the errors are then over that
@@ -60,6 +65,7 @@ TIME_STEPS = [0.4, 0.2, 0.1, 0.05, 0.025]
 REFERENCE_TIME_STEP = 0.0125
 MESHES = [10, 20, 40, 80]
 REFERENCE_MESH = 160
+BAND_WINDOW = 1.2  # s: the top tension's wave band (see errors)
 
 
 def run(pipelay, text, workdir, tag):
@@ -182,6 +188,24 @@ def on_grid(history, grid):
     return rows
 
 
+def box_average(history, column, t, window):
+    """The mean of a history's column over [t - window/2, t + window/2] (trapezoidal rule over the
+    rows, each series at its own time step; linear between rows)."""
+    a, b = t - 0.5 * window, t + 0.5 * window
+    times = [row["time_s"] for row in history]
+    values = [row[column] for row in history]
+    area = 0.0
+    for i in range(1, len(times)):
+        t0, t1 = max(times[i - 1], a), min(times[i], b)
+        if t1 <= t0:
+            continue
+        slope = (values[i] - values[i - 1]) / (times[i] - times[i - 1])
+        v0 = values[i - 1] + slope * (t0 - times[i - 1])
+        v1 = values[i - 1] + slope * (t1 - times[i - 1])
+        area += 0.5 * (v0 + v1) * (t1 - t0)
+    return area / window
+
+
 def errors(result, reference, grid, ramp):
     """Largest differences from the reference over the times both have; rms ones after the ramp."""
     mine, ref = on_grid(result["history"], grid), on_grid(reference["history"], grid)
@@ -196,6 +220,16 @@ def errors(result, reference, grid, ramp):
         found[key + "_rms"] = math.sqrt(sum((mine[k][column] - ref[k][column]) ** 2 for k in settled) /
                                         len(settled))
         found[key + "_relative"] = error / span if span > 0 else float("nan")
+    # The wave band's error: both top tensions averaged over BAND_WINDOW about each time after the
+    # ramp, which keeps the waves' periods (5-20 s) and takes out the start's 3.7 Hz ringing (to
+    # 7 %) that the reference keeps and HHT damps at the longer steps.
+    end = min(result["history"][-1]["time_s"], reference["history"][-1]["time_s"]) - 0.5 * BAND_WINDOW
+    band = [k for k in common if ramp + 0.5 * BAND_WINDOW <= k * grid <= end]
+    column = "pipe_top_tension_kN"
+    found["tension_band_rms"] = math.sqrt(sum(
+        (box_average(result["history"], column, k * grid, BAND_WINDOW) -
+         box_average(reference["history"], column, k * grid, BAND_WINDOW)) ** 2
+        for k in band) / len(band)) if band else float("nan")
     a, b = result["node"], reference["node"]
     found["node"] = max(math.sqrt(sum((mine[k]["%s_u%s_m" % (a, c)] - ref[k]["%s_u%s_m" % (b, c)]) ** 2
                                       for c in "xyz")) for k in common)
@@ -208,15 +242,16 @@ def print_table(name, rows, reference_label, reference):
     print("\n%s (reference: %s, wall %.2f s, pipelay total %.2f s; top tension %.2f-%.2f kN, "
           "touchdown x %.2f-%.2f m)" % (name, reference_label, reference["wall"], reference["total"],
                                          min(tension), max(tension), min(touchdown), max(touchdown)))
-    print("%-30s %10s %7s %9s %10s %7s %9s %8s %6s %8s %6s %6s %4s" % (
-        "variant", "tension kN", "of rng", "rms* kN", "TDP x m", "of rng", "C |du| m", "wall s", "/ref",
-        "total s", "steps", "it/st", "cut"))
+    print("%-30s %10s %7s %9s %9s %10s %7s %9s %8s %6s %8s %6s %6s %4s" % (
+        "variant", "tension kN", "of rng", "rms* kN", "band kN", "TDP x m", "of rng", "C |du| m", "wall s",
+        "/ref", "total s", "steps", "it/st", "cut"))
     for label, result, error in rows:
         if "failed" in result:
             print("%-30s failed after %.2f s: %s" % (label, result["wall"], result["failed"]))
             continue
-        print("%-30s %10.4g %6.2g%% %9.3g %10.4g %6.2g%% %9.3g %8.2f %6.2f %8.2f %6d %6.2f %4d" % (
-            label, error["tension"], 100 * error["tension_relative"], error["tension_rms"], error["touchdown"],
+        print("%-30s %10.4g %6.2g%% %9.3g %9.3g %10.4g %6.2g%% %9.3g %8.2f %6.2f %8.2f %6d %6.2f %4d" % (
+            label, error["tension"], 100 * error["tension_relative"], error["tension_rms"],
+            error["tension_band_rms"], error["touchdown"],
             100 * error["touchdown_relative"], error["node"], result["wall"], result["wall"] / reference["wall"],
             result["total"],
             result["steps"], result["iterations"], result["cut"]))
