@@ -49,6 +49,7 @@ reference, with no error, has no point). Nothing is asserted: this is a measurem
 with the machine it ran on (on a shared machine the wall times are noisy).
 """
 import argparse
+import bisect
 import csv
 import math
 import os
@@ -188,14 +189,12 @@ def on_grid(history, grid):
     return rows
 
 
-def box_average(history, column, t, window):
-    """The mean of a history's column over [t - window/2, t + window/2] (trapezoidal rule over the
-    rows, each series at its own time step; linear between rows)."""
+def box_average(times, values, t, window):
+    """The mean of a series over [t - window/2, t + window/2] (trapezoidal rule over its samples,
+    each series at its own time step; linear between samples)."""
     a, b = t - 0.5 * window, t + 0.5 * window
-    times = [row["time_s"] for row in history]
-    values = [row[column] for row in history]
     area = 0.0
-    for i in range(1, len(times)):
+    for i in range(max(bisect.bisect_right(times, a), 1), min(bisect.bisect_left(times, b) + 1, len(times))):
         t0, t1 = max(times[i - 1], a), min(times[i], b)
         if t1 <= t0:
             continue
@@ -225,10 +224,10 @@ def errors(result, reference, grid, ramp):
     # 7 %) that the reference keeps and HHT damps at the longer steps.
     end = min(result["history"][-1]["time_s"], reference["history"][-1]["time_s"]) - 0.5 * BAND_WINDOW
     band = [k for k in common if ramp + 0.5 * BAND_WINDOW <= k * grid <= end]
-    column = "pipe_top_tension_kN"
+    series = [([row["time_s"] for row in h], [row["pipe_top_tension_kN"] for row in h])
+              for h in (result["history"], reference["history"])]
     found["tension_band_rms"] = math.sqrt(sum(
-        (box_average(result["history"], column, k * grid, BAND_WINDOW) -
-         box_average(reference["history"], column, k * grid, BAND_WINDOW)) ** 2
+        (box_average(*series[0], k * grid, BAND_WINDOW) - box_average(*series[1], k * grid, BAND_WINDOW)) ** 2
         for k in band) / len(band)) if band else float("nan")
     a, b = result["node"], reference["node"]
     found["node"] = max(math.sqrt(sum((mine[k]["%s_u%s_m" % (a, c)] - ref[k]["%s_u%s_m" % (b, c)]) ** 2
