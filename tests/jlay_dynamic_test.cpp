@@ -1,5 +1,6 @@
 // The paper's dynamic J-lay (Section 8.5, inputs/paper/jlay_dynamic_8_5.yaml): the encounter-angle
-// check against mirror symmetry, and the run's numerical health over the whole 180 s.
+// check against mirror symmetry, the run's numerical health over the whole 180 s, and in a
+// steeper sea.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -140,6 +141,43 @@ TEST(JLayDynamic, WholeLayConvergesEveryStepWithoutBouncingOffTheSeabed) {
   EXPECT_LT(lift, 1e-3);
   for (const Configuration& c : r.states)
     for (const Eigen::Vector3d& x : c.position) ASSERT_TRUE(x.allFinite());
+}
+
+TEST(JLayDynamic, SteepIrregularSeaConvergesEveryStepAndTheTouchdownSwitches) {
+  // A hard case of the same lay: a JONSWAP sea twice as high and steeper than the paper's (Hs =
+  // 6 m, Tp = 9 s: Hs over the peak wavelength 1/21, against 3 m and ~1/40), from 150 degrees,
+  // ramped in over 10 s; 120 s. The vessel's motions double, the top's elements cross the surface
+  // at every wave and the touchdown moves from node to node, contact switching on and off.
+  std::string text = replaced(fileText(kScene), "duration: 180", "duration: 120");
+  text = replaced(text, "{type: pierson_moskowitz, hs: 3.0, tz: 7.0, direction: 110, components: 100, seed: 2019, ramp: 20}",
+                  "{type: jonswap, hs: 6.0, tp: 9.0, gamma: 3.3, direction: 150, components: 100, seed: 7, ramp: 10}");
+  const LayRun r = run(text);
+  ASSERT_EQ(r.states.size(), 1200u);  // every step at full length: none was cut back
+  int total = 0, most = 0;
+  for (size_t k = r.reports.size() - 1200; k < r.reports.size(); ++k) {
+    ASSERT_TRUE(r.reports[k].converged);
+    const int n = static_cast<int>(r.reports[k].iterations.size());
+    total += n;
+    most = std::max(most, n);
+  }
+  EXPECT_LT(total / 1200.0, 3.0);  // measured 2.13 (the paper's sea: 1.58)
+  EXPECT_LE(most, 8);              // measured 5
+  // Each node's gap to the seabed (z = -50, the pipe's radius 0.162 m): how often it changes sign
+  // (the node lands or lifts off), and the deepest penetration.
+  const double seabed = -50, radius = 0.5 * 0.32385;
+  int switches = 0;
+  double deepest = 0;
+  for (size_t n = 0; n < r.reference.size(); ++n)
+    for (size_t k = 0; k < r.states.size(); ++k) {
+      const double gap = r.states[k].position[n].z() - seabed - radius;
+      ASSERT_TRUE(r.states[k].position[n].allFinite());
+      deepest = std::min(deepest, gap);
+      if (k > 0) switches += (gap < 0) != (r.states[k - 1].position[n].z() - seabed - radius < 0);
+    }
+  EXPECT_GT(switches, 20);  // measured 108
+  // No node goes through the seabed: 0.24 mm at most (measured), 1 mm being a penalty force of
+  // 1e5 N, 23 times a node's submerged weight (4.4 kN, which sinks it by 44 um at rest).
+  EXPECT_GT(deepest, -1e-3);
 }
 
 }  // namespace
