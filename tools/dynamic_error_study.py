@@ -17,9 +17,9 @@ reference run of the same study:
   - newton: full and modified Newton (solver: newton) at the scene's tolerances; reference full
     Newton with both tolerances 100 times tighter.
   - mesh: 10, 20 (the scene's), 40, 80 elements; reference 160. The seabed's penalty is per node,
-    so it is scaled by 20 / elements (the same seabed per metre, as in
-    tools/benchmarks/dynamic_lay_benchmark.py), and the history's nodes become the one node that
-    every mesh has at 100 m from the start (pipe.node<elements/2>, the paper's node C).
+    so it is scaled by 20 / elements (the same seabed per metre: tools/jlay_mesh.py), and the
+    history's nodes become the one node that every mesh has at 100 m from the start
+    (pipe.node<elements/2>, the paper's node C).
   - effects: the scene as it is (the reference), then one effect changed at a time: the waves'
     kinematics exact (at every Newton iterate, instead of once per step to first order), buoyancy
     without the moments, buoyancy without the area-mismatch force, no added mass.
@@ -57,6 +57,8 @@ import re
 import subprocess
 import tempfile
 import time
+
+from jlay_mesh import on_mesh
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "inputs", "paper", "jlay_dynamic_8_5.yaml")
@@ -144,10 +146,7 @@ def tolerances(text):
 
 
 def mesh(text, n):
-    text = re.sub(r"elements: 20\b", "elements: %d" % n, text, count=1)
-    penalty = float(re.search(r"penalty: ([0-9.eE+-]+)", text).group(1))
-    text = re.sub(r"penalty: [0-9.eE+-]+", "penalty: %.6g" % (penalty * 20 / n), text, count=1)
-    return re.sub(r"history: \[.*\]", "history: [pipe.node%d]" % (n // 2), text)
+    return re.sub(r"history: \[.*\]", "history: [pipe.node%d]" % (n // 2), on_mesh(text, n))
 
 
 def study(name, base):

@@ -21,10 +21,8 @@ difference) are not in it. Reports, per mesh:
     lines).
 Nothing is asserted: this is a measurement, to be quoted with the machine it ran on.
 
-The finer meshes model the same pipe on the same seabed: the seabed's penalty is per node (as the
-paper's), so it is scaled by 20 / elements to keep the stiffness per metre of the 20-element scene.
-Unscaled, 10^4 elements would rest on a seabed 500 times stiffer, which is another problem (its
-static stages need many cut-backs), not the same one at a finer mesh.
+The finer meshes model the same pipe on the same seabed (tools/jlay_mesh.py: the seabed's
+penalty, per node, scaled to the same stiffness per metre).
 """
 import argparse
 import csv
@@ -32,8 +30,12 @@ import glob
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from jlay_mesh import on_mesh  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENE = os.path.join(ROOT, "inputs", "paper", "jlay_dynamic_8_5.yaml")
@@ -73,10 +75,7 @@ def newton_counts(output):
 
 
 def variant(text, elements, duration):
-    text = re.sub(r"elements: 20\b", "elements: %d" % elements, text, count=1)
-    penalty = float(re.search(r"penalty: ([0-9.eE+-]+)", text).group(1))
-    text = re.sub(r"penalty: [0-9.eE+-]+", "penalty: %.6g" % (penalty * 20 / elements), text, count=1)
-    text = re.sub(r"duration: 180\b", "duration: %g" % duration, text, count=1)
+    text = re.sub(r"duration: 180\b", "duration: %g" % duration, on_mesh(text, elements), count=1)
     # Node D (history) must exist on every mesh: keep the history to the first node set.
     return re.sub(r"history: \[.*\]", "history: [pipe.start]", text)
 
