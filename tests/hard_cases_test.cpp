@@ -16,7 +16,7 @@
 namespace pipelay {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846, kGravity = 9.81, kWaterDensity = 1025;
+constexpr double kGravity = 9.81, kWaterDensity = 1025;
 
 // 1000 m of the J-lay's pipe (Table 4's section, empty, capped ends), 50 elements of 20 m,
 // hanging straight down from a hang-off point 10 m above the water on a box-hull vessel to 10 m
@@ -63,14 +63,6 @@ stages:
   return text;
 }
 
-// The pipe's mass per metre and outer area, from the section above.
-constexpr double kOuterDiameter = 0.32385, kWall = 0.0175, kSteelDensity = 7700;
-double outerArea() { return 0.25 * kPi * kOuterDiameter * kOuterDiameter; }
-double massPerMetre() {
-  const double inner = kOuterDiameter - 2 * kWall;
-  return kSteelDensity * 0.25 * kPi * (kOuterDiameter * kOuterDiameter - inner * inner);
-}
-
 TEST(HardCases, DeepWaterPipeHangsOnItsWeightLessArchimedesWithItsWallInCompression) {
   const Scene scene = parseScene(deepWaterScene(0, 0), "deep_water.yaml");
   const Model model = buildModel(scene);
@@ -80,6 +72,9 @@ TEST(HardCases, DeepWaterPipeHangsOnItsWeightLessArchimedesWithItsWallInCompress
   options.quiet = true;
   runner.run(options);
   const Configuration& c = runner.configuration();
+  const PipeSection& section = model.sections[0];
+  const double weightPerMetre = section.massPerLength * kGravity;
+  const double buoyancyPerMetre = kWaterDensity * kGravity * section.outerArea();
   // Archimedes for a closed body: the support holds the weight less rho g times the volume under
   // the still water, that of the stretched pipe (each element's chord below z = 0).
   double wet = 0;
@@ -89,22 +84,20 @@ TEST(HardCases, DeepWaterPipeHangsOnItsWeightLessArchimedesWithItsWallInCompress
     if (b.z() <= 0) wet += length;
     else if (a.z() < 0) wet += length * -a.z() / (b.z() - a.z());
   }
-  const double weight = massPerMetre() * kGravity * 1000.0;
-  const double held = weight - kWaterDensity * kGravity * outerArea() * wet;
+  const double held = weightPerMetre * 1000.0 - buoyancyPerMetre * wet;
   EXPECT_NEAR(runner.reactions().back()[2], held, 1e-5 * held);
   // The wall at the bottom element's middle carries the weight of the 10 m below it against the
   // water's push on the capped end, 990 m down: -807 kN, a compression the effective tension
   // (+4.4 kN) does not show. The pipe hangs straight all the same.
   const ElementResults results = runner.elementResults();
-  const auto column = [&](const std::string& name) {
+  const auto column = [&](const std::string& name) -> const std::vector<double>& {
     return results.values[std::find(results.names.begin(), results.names.end(), name) - results.names.begin()];
   };
   const double bottomDepth = -c.position.front().z(), middleDepth = -0.5 * (c.position[0] + c.position[1]).z();
-  const double wall = massPerMetre() * kGravity * (bottomDepth - middleDepth) -
-                      kWaterDensity * kGravity * outerArea() * bottomDepth;
+  const double wall = weightPerMetre * (bottomDepth - middleDepth) - buoyancyPerMetre * bottomDepth;
   EXPECT_NEAR(column("wall tension").front(), wall, 1e-3 * std::abs(wall));
   EXPECT_LT(wall, -8e5);
-  EXPECT_NEAR(column("effective tension").front(), wall + kWaterDensity * kGravity * outerArea() * middleDepth,
+  EXPECT_NEAR(column("effective tension").front(), wall + buoyancyPerMetre * middleDepth,
               1e-3 * std::abs(wall));
   for (const Eigen::Vector3d& x : c.position) EXPECT_LT(std::hypot(x.x(), x.y()), 1e-6);
 }

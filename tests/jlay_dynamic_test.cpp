@@ -167,13 +167,16 @@ TEST(JLayDynamic, SteepIrregularSeaConvergesEveryStepAndTheTouchdownSwitches) {
   const double seabed = -50, radius = 0.5 * 0.32385;
   int switches = 0;
   double deepest = 0;
-  for (size_t n = 0; n < r.reference.size(); ++n)
+  for (size_t n = 0; n < r.reference.size(); ++n) {
+    bool wasInContact = false;
     for (size_t k = 0; k < r.states.size(); ++k) {
-      const double gap = r.states[k].position[n].z() - seabed - radius;
       ASSERT_TRUE(r.states[k].position[n].allFinite());
+      const double gap = r.states[k].position[n].z() - seabed - radius;
       deepest = std::min(deepest, gap);
-      if (k > 0) switches += (gap < 0) != (r.states[k - 1].position[n].z() - seabed - radius < 0);
+      if (k > 0 && (gap < 0) != wasInContact) ++switches;
+      wasInContact = gap < 0;
     }
+  }
   EXPECT_GT(switches, 20);  // measured 108
   // No node goes through the seabed: 0.24 mm at most (measured), 1 mm being a penalty force of
   // 1e5 N, 23 times a node's submerged weight (4.4 kN, which sinks it by 44 um at rest).
