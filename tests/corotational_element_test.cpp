@@ -241,6 +241,79 @@ TEST(CorotationalElement, FastMatchesReferenceForOtherSectionsAndAtRest) {
   EXPECT_LT(relativeDifference(fast.tangent, oracle.tangent), 1e-10);
 }
 
+// The eight-at-once path (what the beam module uses) against one element at a time: the same
+// operations on each lane, so the same values to round-off (the compiler may fuse a multiply and
+// an add in one and not the other: 1e-13 is a few hundred ulps of the largest entry, far below the
+// 1e-10 to which the fast element matches the oracle). Batches of every size 1 to 8 (the lanes
+// past the count are padding), elements of different lengths and sections side by side, local
+// rotations from zero to 0.5 rad (so that some lanes take the arcsine series and others libm's).
+TEST(CorotationalElement, EightAtOnceMatchOneAtATime) {
+  std::mt19937 rng(808);
+  const BeamStiffness sections[] = {kPipe, {1.0e5, 2.0e3, 5.0e1}, {3.0e8, 1.0e6, 9.0e6}};
+  for (int count = 1; count <= kElementLanes; ++count)
+    for (int trial = 0; trial < 10; ++trial) {
+      ElementNodes nodes[kElementLanes];
+      double length[kElementLanes];
+      BeamStiffness stiffness[kElementLanes];
+      for (int i = 0; i < count; ++i) {
+        length[i] = 1.0 + 9.0 * std::uniform_real_distribution<double>(0, 1)(rng);
+        stiffness[i] = sections[(i + trial) % 3];
+        nodes[i] = (trial + i) % 4 == 0 ? randomLargeRotationState(rng, length[i], 0.05)
+                                         : randomLargeRotationState(rng, length[i]);
+      }
+      for (bool tangent : {true, false}) {
+        CorotationalResponse batch[kElementLanes];
+        evaluateCorotationalElements(count, nodes, length, stiffness, tangent, batch);
+        for (int i = 0; i < count; ++i) {
+          const auto one = evaluateCorotationalElement(nodes[i], length[i], stiffness[i], tangent);
+          const std::string where =
+              "count " + std::to_string(count) + " trial " + std::to_string(trial) + " lane " +
+              std::to_string(i);
+          EXPECT_LT(relativeDifference(batch[i].force, one.force), 1e-13) << where;
+          EXPECT_LT(relativeDifference(batch[i].localForce, one.localForce), 1e-13) << where;
+          EXPECT_LT(relativeDifference(batch[i].localDeformation, one.localDeformation), 1e-13)
+              << where;
+          EXPECT_LT((batch[i].frame - one.frame).norm(), 1e-14) << where;
+          EXPECT_NEAR(batch[i].length, one.length, 1e-15 * one.length) << where;
+          if (tangent) {
+            EXPECT_LT(relativeDifference(batch[i].tangent, one.tangent), 1e-13) << where;
+          }
+        }
+      }
+    }
+}
+
+TEST(CorotationalElement, EightAtOnceTangentMatchesCentralDifference) {
+  std::mt19937 rng(43);
+  const double L0 = 5.0;
+  ElementNodes nodes[kElementLanes];
+  double length[kElementLanes];
+  BeamStiffness stiffness[kElementLanes];
+  for (int i = 0; i < kElementLanes; ++i) {
+    nodes[i] = randomDeformedElement(rng, L0);
+    length[i] = L0;
+    stiffness[i] = kPipe;
+  }
+  CorotationalResponse r[kElementLanes], plus[kElementLanes], minus[kElementLanes];
+  evaluateCorotationalElements(kElementLanes, nodes, length, stiffness, true, r);
+  Eigen::Matrix<double, 12, 12> fd[kElementLanes];
+  const double h = 1e-6;
+  for (int j = 0; j < 12; ++j) {
+    Eigen::Matrix<double, 12, 1> d = Eigen::Matrix<double, 12, 1>::Zero();
+    d[j] = h;
+    ElementNodes up[kElementLanes], down[kElementLanes];
+    for (int i = 0; i < kElementLanes; ++i) {
+      up[i] = perturbed(nodes[i], d);
+      down[i] = perturbed(nodes[i], -d);
+    }
+    evaluateCorotationalElements(kElementLanes, up, length, stiffness, false, plus);
+    evaluateCorotationalElements(kElementLanes, down, length, stiffness, false, minus);
+    for (int i = 0; i < kElementLanes; ++i) fd[i].col(j) = (plus[i].force - minus[i].force) / (2 * h);
+  }
+  for (int i = 0; i < kElementLanes; ++i)
+    EXPECT_LT((fd[i] - r[i].tangent).norm() / r[i].tangent.norm(), 1e-6) << "lane " << i;
+}
+
 TEST(CorotationalElement, UnusableStateThrowsLikeReference) {
   // The arcsine guard is what turns a diverging (non-finite) iterate into std::domain_error, which
   // StaticProblem reports as an unusable iterate: both implementations must keep doing so.
@@ -251,6 +324,20 @@ TEST(CorotationalElement, UnusableStateThrowsLikeReference) {
   EXPECT_THROW(evaluateCorotationalElementReference(s, 3.0, kPipe, true), std::domain_error);
   EXPECT_THROW(evaluateCorotationalElement(s, 3.0, kPipe, true), std::domain_error);
   EXPECT_THROW(evaluateCorotationalElement(s, 3.0, kPipe, false), std::domain_error);
+  // Eight at once: one unusable element among good ones throws too.
+  std::mt19937 rng(3);
+  ElementNodes batch[kElementLanes];
+  const double length[kElementLanes] = {3, 3, 3, 3, 3, 3, 3, 3};
+  const BeamStiffness stiffness[kElementLanes] = {kPipe, kPipe, kPipe, kPipe,
+                                                  kPipe, kPipe, kPipe, kPipe};
+  for (ElementNodes& n : batch) n = randomLargeRotationState(rng, 3.0);
+  batch[5] = s;
+  CorotationalResponse out[kElementLanes];
+  EXPECT_THROW(evaluateCorotationalElements(kElementLanes, batch, length, stiffness, true, out),
+               std::domain_error);
+  EXPECT_THROW(evaluateCorotationalElements(6, batch, length, stiffness, false, out),
+               std::domain_error);
+  EXPECT_NO_THROW(evaluateCorotationalElements(5, batch, length, stiffness, false, out));
 }
 
 }  // namespace

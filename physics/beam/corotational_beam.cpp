@@ -23,12 +23,6 @@ BeamStiffness stiffnessOf(const EvaluationContext& c, const BeamElement& element
   return {section.EA, section.EI, section.GJ};
 }
 
-CorotationalResponse evaluate(const EvaluationContext& c, int e, bool wantTangent) {
-  const BeamElement& element = c.model.elements[e];
-  return evaluateCorotationalElement(nodesOf(c, element), element.restLength,
-                                     stiffnessOf(c, element), wantTangent);
-}
-
 bool sameNodes(const ElementNodes& a, const ElementNodes& b) {
   return a.x1 == b.x1 && a.x2 == b.x2 && a.q1.coeffs() == b.q1.coeffs() &&
          a.q2.coeffs() == b.q2.coeffs();
@@ -58,35 +52,55 @@ Matrix12d deformationProjector(const Eigen::Vector3d& x1, const Eigen::Vector3d&
 void CorotationalBeam::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
   const double a1 = c.stiffnessDamping;
   const bool wantTangent = sink.wantsTangent();  // a virtual call, the same for every element
-  for (int e : c.elements) {
-    const BeamElement& element = c.model.elements[e];
-    const int a = element.node[0], b = element.node[1];
-    if (a1 > 0) {
-      const CorotationalResponse r = evaluate(c, e, true);
-      const Matrix12d damping = a1 * r.tangent *
-          deformationProjector(c.configuration.position[a], c.configuration.position[b]);
-      Vector12d v;
-      v << c.configuration.velocity[a], c.configuration.velocity[b];
-      const Vector12d force = r.force + damping * v;
-      const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
-      sink.addPair(a, b, force, wantTangent ? &tangent : nullptr);
-    } else {
-      const CorotationalResponse r = evaluate(c, e, wantTangent);
-      sink.addPair(a, b, r.force, wantTangent ? &r.tangent : nullptr);
+  // kElementLanes elements at a time, in their order (corotational_element.h).
+  ElementNodes nodes[kElementLanes];
+  double restLength[kElementLanes];
+  BeamStiffness stiffness[kElementLanes];
+  CorotationalResponse response[kElementLanes];
+  const int count = static_cast<int>(c.elements.size());
+  for (int first = 0; first < count; first += kElementLanes) {
+    const int batch = std::min(kElementLanes, count - first);
+    for (int i = 0; i < batch; ++i) {
+      const BeamElement& element = c.model.elements[c.elements[first + i]];
+      nodes[i] = nodesOf(c, element);
+      restLength[i] = element.restLength;
+      stiffness[i] = stiffnessOf(c, element);
     }
-    // The element resolves its nodes' positions only to 1e-16 of the coordinates: a stiff element
-    // far from the origin cannot balance forces below its stiffness times that (10 ulps for
-    // safety). The stiffer of axial EA/L0 and transverse 12 EI/L0^3, which is the larger for
-    // elements shorter than sqrt(12 I/A) (0.37 m for the paper's pipe).
-    const PipeSection& section = c.model.sections[element.section];
-    const double reach = c.configuration.position[element.node[0]].norm() +
-                         c.configuration.position[element.node[1]].norm() + element.restLength;
-    const double L0 = element.restLength;
-    const double stiffness = std::max(section.EA / L0, 12 * section.EI / (L0 * L0 * L0));
-    const double roundOff = 10 * kEpsilon * stiffness * reach;
-    sink.addRoundOff(element.node[0], roundOff);
-    sink.addRoundOff(element.node[1], roundOff);
+    evaluateCorotationalElements(batch, nodes, restLength, stiffness, wantTangent || a1 > 0,
+                                 response);
+    for (int i = 0; i < batch; ++i) addElement(c, c.elements[first + i], response[i], sink);
   }
+}
+
+void CorotationalBeam::addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
+                                  ContributionSink& sink) const {
+  const double a1 = c.stiffnessDamping;
+  const bool wantTangent = sink.wantsTangent();
+  const BeamElement& element = c.model.elements[e];
+  const int a = element.node[0], b = element.node[1];
+  if (a1 > 0) {
+    const Matrix12d damping = a1 * r.tangent *
+        deformationProjector(c.configuration.position[a], c.configuration.position[b]);
+    Vector12d v;
+    v << c.configuration.velocity[a], c.configuration.velocity[b];
+    const Vector12d force = r.force + damping * v;
+    const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
+    sink.addPair(a, b, force, wantTangent ? &tangent : nullptr);
+  } else {
+    sink.addPair(a, b, r.force, wantTangent ? &r.tangent : nullptr);
+  }
+  // The element resolves its nodes' positions only to 1e-16 of the coordinates: a stiff element
+  // far from the origin cannot balance forces below its stiffness times that (10 ulps for
+  // safety). The stiffer of axial EA/L0 and transverse 12 EI/L0^3, which is the larger for
+  // elements shorter than sqrt(12 I/A) (0.37 m for the paper's pipe).
+  const PipeSection& section = c.model.sections[element.section];
+  const double reach = c.configuration.position[a].norm() + c.configuration.position[b].norm() +
+                       element.restLength;
+  const double L0 = element.restLength;
+  const double stiffness = std::max(section.EA / L0, 12 * section.EI / (L0 * L0 * L0));
+  const double roundOff = 10 * kEpsilon * stiffness * reach;
+  sink.addRoundOff(a, roundOff);
+  sink.addRoundOff(b, roundOff);
 }
 
 const CorotationalSection& CorotationalBeam::sectionOf(const EvaluationContext& c, int e) const {

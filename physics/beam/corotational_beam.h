@@ -40,6 +40,9 @@ class CorotationalBeam : public PhysicsModule {
   // length it came from, and compared bit for bit; like those two functions, for the stage's own
   // thread only (evaluations, which may run on two threads, do not use it).
   const CorotationalSection& sectionOf(const EvaluationContext& c, int e) const;
+  // Element e's evaluated response r, with Rayleigh damping when asked, into the sink.
+  void addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
+                  ContributionSink& sink) const;
   struct LastSection {
     bool known = false;
     ElementNodes nodes;

@@ -1,6 +1,8 @@
 // Cost of the corotational beam element and of the work it feeds, on one rank:
 //  (a) elementCall: one element evaluation, fast (analytic) and reference (automatic
 //      differentiation), with and without the tangent, cycling over 64 random large-rotation states;
+//      elementBatchCall: the same states eight at a time (evaluateCorotationalElements, what the
+//      beam module calls), the time per element in items_per_second;
 //  (b) assembly: one StaticProblem::evaluate (residual + Jacobian of the beam and gravity modules,
 //      constraints applied) for chains of 20, 10^4 and 10^5 elements; elementLoop: only the element
 //      calls of that assembly, fast and reference, i.e. what the assembly cost before and after;
@@ -123,6 +125,27 @@ void elementCall(benchmark::State& state) {
   }
   state.SetLabel(std::string(kImplementationNames[state.range(0)]) +
                  (tangent ? ", residual + tangent" : ", residual only"));
+}
+
+// Eight elements in one call (evaluateCorotationalElements); the time is per element.
+void elementBatchCall(benchmark::State& state) {
+  const bool tangent = state.range(0) != 0;
+  const pipelay::PipeSection pipe = steelPipe();
+  const pipelay::BeamStiffness k[pipelay::kElementLanes] = {
+      {pipe.EA, pipe.EI, pipe.GJ}, {pipe.EA, pipe.EI, pipe.GJ}, {pipe.EA, pipe.EI, pipe.GJ},
+      {pipe.EA, pipe.EI, pipe.GJ}, {pipe.EA, pipe.EI, pipe.GJ}, {pipe.EA, pipe.EI, pipe.GJ},
+      {pipe.EA, pipe.EI, pipe.GJ}, {pipe.EA, pipe.EI, pipe.GJ}};
+  const double L0[pipelay::kElementLanes] = {5, 5, 5, 5, 5, 5, 5, 5};
+  const std::vector<ElementNodes> states = randomElementStates(5.0);
+  CorotationalResponse r[pipelay::kElementLanes];
+  size_t i = 0;
+  for (auto _ : state) {
+    pipelay::evaluateCorotationalElements(pipelay::kElementLanes, &states[i], L0, k, tangent, r);
+    benchmark::DoNotOptimize(r);
+    i = (i + pipelay::kElementLanes) % states.size();
+  }
+  state.SetItemsProcessed(state.iterations() * pipelay::kElementLanes);
+  state.SetLabel(tangent ? "8 at once, residual + tangent" : "8 at once, residual only");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -447,6 +470,7 @@ void chainAndSolverArguments(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(elementCall)->Apply(elementArguments)->Unit(benchmark::kMicrosecond);
+BENCHMARK(elementBatchCall)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(buoyancyCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(morisonCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(assembly)->Apply(chainArguments)->Unit(benchmark::kMillisecond)->MinTime(0.5);
