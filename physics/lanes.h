@@ -13,6 +13,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
 
 namespace pipelay {
 
@@ -65,6 +68,7 @@ inline Lanes sqrt(const Lanes& a) {
   for (int i = 0; i < Lanes::kCount; ++i) r.v[i] = std::sqrt(a.v[i]);
   return r;
 }
+inline Lanes abs(const Lanes& a) { return select(a < Lanes(0.0), -a, a); }
 // max over the lanes of |a|; NaN when a lane is NaN.
 inline double largestMagnitude(const Lanes& a) {
   double r = 0;
@@ -74,6 +78,47 @@ inline double largestMagnitude(const Lanes& a) {
     if (std::isnan(r)) return r;
   }
   return r;
+}
+
+// out[l][k] = in[k][l] for k < n and l < count: a kernel's results, lane by lane, into each
+// element's own storage. With AVX-512 eight values at a time by an 8x8 transpose in registers
+// (24 shuffles per 64 values, where the compiler's strided gathers took 56 and made this half the
+// cost of a Morison element's evaluation).
+inline void unpackLanes(const Lanes* in, int n, int count, double* const* out) {
+  int k = 0;
+#ifdef __AVX512F__
+  const __m512i pairsLow = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i pairsHigh = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512i halvesLow = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i halvesHigh = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  for (; k + 8 <= n; k += 8) {
+    __m512d r[8];
+    for (int i = 0; i < 8; ++i) r[i] = _mm512_loadu_pd(in[k + i].data());
+    // r[i] holds value k + i of every lane; lane l of the result wants lane l of each r[i].
+    __m512d t[8];
+    for (int i = 0; i < 4; ++i) {
+      t[2 * i] = _mm512_unpacklo_pd(r[2 * i], r[2 * i + 1]);      // lanes 0 2 4 6 of the pair
+      t[2 * i + 1] = _mm512_unpackhi_pd(r[2 * i], r[2 * i + 1]);  // lanes 1 3 5 7
+    }
+    __m512d u[8];
+    for (int h = 0; h < 2; ++h) {  // values k..k+3, then k+4..k+7
+      const __m512d* p = t + 4 * h;
+      u[4 * h + 0] = _mm512_permutex2var_pd(p[0], pairsLow, p[2]);   // lanes 0, 4
+      u[4 * h + 1] = _mm512_permutex2var_pd(p[0], pairsHigh, p[2]);  // lanes 2, 6
+      u[4 * h + 2] = _mm512_permutex2var_pd(p[1], pairsLow, p[3]);   // lanes 1, 5
+      u[4 * h + 3] = _mm512_permutex2var_pd(p[1], pairsHigh, p[3]);  // lanes 3, 7
+    }
+    const int lane[4][2] = {{0, 4}, {2, 6}, {1, 5}, {3, 7}};
+    for (int j = 0; j < 4; ++j) {
+      if (lane[j][0] < count)
+        _mm512_storeu_pd(out[lane[j][0]] + k, _mm512_permutex2var_pd(u[j], halvesLow, u[4 + j]));
+      if (lane[j][1] < count)
+        _mm512_storeu_pd(out[lane[j][1]] + k, _mm512_permutex2var_pd(u[j], halvesHigh, u[4 + j]));
+    }
+  }
+#endif
+  for (; k < n; ++k)
+    for (int l = 0; l < count; ++l) out[l][k] = in[k][l];
 }
 
 }  // namespace pipelay

@@ -403,6 +403,67 @@ TEST(Morison, AnalyticDerivativesEqualTheDualNumberOraclesAtRandomStates) {
       }
 }
 
+TEST(Morison, EightAtOnceMatchOneAtATime) {
+  // elementMorisonResiduals (what the hydrodynamics module calls) against elementMorisonResidual
+  // for every batch size 1 to 8: the same operations per lane, so the same values to round-off
+  // (the compiler may fuse differently; 1e-13 of the largest entry, as against the oracle above).
+  // Side by side in one batch: elements under water, cut by the surface either way and in air,
+  // with and without skin friction, of two diameters, some at zero relative velocity.
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto vector = [&](double scale) { return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng)); };
+  const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}, {-1, 0.0}};
+  WaterKinematics water[2 * kMorisonLanes];
+  for (WaterKinematics& w : water) {
+    w.velocity = vector(1.0);
+    w.acceleration = vector(0.8);
+    for (int j = 0; j < 3; ++j) {
+      w.velocityGradient.col(j) = vector(0.1);
+      w.accelerationGradient.col(j) = vector(0.1);
+    }
+  }
+  const double velocityFactor = 13.7;
+  int dry = 0;
+  for (int count = 1; count <= kMorisonLanes; ++count)
+    for (int trial = 0; trial < 6; ++trial) {
+      MorisonElement batch[kMorisonLanes];
+      for (int i = 0; i < count; ++i) {
+        const auto& z = depths[(i + trial) % 5];
+        MorisonElement& e = batch[i];
+        e.x1 = Eigen::Vector3d(10 * u(rng), 2 * u(rng), z[0]);
+        e.x2 = e.x1 + Eigen::Vector3d(7 + u(rng), 2 * u(rng), z[1] - z[0]);
+        e.water1 = &water[2 * i];
+        e.water2 = &water[2 * i + 1];
+        e.v1 = (i + trial) % 3 == 0 ? e.water1->velocity : vector(0.5);
+        e.v2 = (i + trial) % 6 == 0 ? e.water2->velocity : vector(0.5);
+        e.coefficients = coefficients(1.1, 0.9, (i + trial) % 2 ? 0.007 : 0.0);
+        if (i % 3 == 2) e.coefficients.diameter = 0.9;
+        e.surface = 0.0;
+        if (z[0] > 0 && z[1] > 0) ++dry;
+      }
+      for (bool tangent : {true, false}) {
+        Vector12d F[kMorisonLanes];
+        Matrix12d K[kMorisonLanes];
+        elementMorisonResiduals(count, batch, velocityFactor, F, tangent ? K : nullptr);
+        for (int i = 0; i < count; ++i) {
+          const MorisonElement& e = batch[i];
+          Matrix12d oneK;
+          const Vector12d one =
+              elementMorisonResidual(e.x1, e.x2, e.v1, e.v2, *e.water1, *e.water2, e.coefficients,
+                                     e.surface, velocityFactor, tangent ? &oneK : nullptr);
+          const std::string where = "count " + std::to_string(count) + " trial " +
+                                    std::to_string(trial) + " lane " + std::to_string(i);
+          EXPECT_LE((F[i] - one).cwiseAbs().maxCoeff(), 1e-13 * one.cwiseAbs().maxCoeff()) << where;
+          if (tangent) {
+            EXPECT_LE((K[i] - oneK).cwiseAbs().maxCoeff(), 1e-13 * oneK.cwiseAbs().maxCoeff())
+                << where;
+          }
+        }
+      }
+    }
+  EXPECT_GT(dry, 10);  // dry elements share batches with wet ones
+}
+
 // ---- the water surface ----
 
 TEST(Morison, LoadIsContinuousAsEitherNodeCrossesTheSurface) {

@@ -652,11 +652,9 @@ struct Kernel {
 // Lane l of a matrix of lanes into field(out[l]) for the first count elements.
 template <typename Packed, typename Field>
 void unpack(const Packed& lanes, int count, CorotationalResponse* out, Field field) {
-  const double* values = lanes.data()->data();  // value k of lane l at [Lanes::kCount k + l]
-  for (int l = 0; l < count; ++l) {
-    double* m = field(out[l]).data();
-    for (int k = 0; k < lanes.size(); ++k) m[k] = values[Lanes::kCount * k + l];
-  }
+  double* to[Lanes::kCount];
+  for (int l = 0; l < count; ++l) to[l] = field(out[l]).data();
+  unpackLanes(lanes.data(), static_cast<int>(lanes.size()), count, to);
 }
 
 }  // namespace

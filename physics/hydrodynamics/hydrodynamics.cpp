@@ -134,23 +134,40 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
   k.dragNormal = dragNormal_;
   k.addedMass = addedMass_;
   k.dragTangential = dragTangential_;
-  for (int e : c.elements) {
-    const BeamElement& element = c.model.elements[e];
-    const int a = element.node[0], b = element.node[1];
-    const Eigen::Vector3d &x1 = c.configuration.position[a], &x2 = c.configuration.position[b];
-    k.diameter = diameterOverride_ > 0 ? diameterOverride_ : c.model.sections[element.section].outerDiameter;
-    // The water surface over the element's middle: the wave's, or still water.
-    const Eigen::Vector3d middle = 0.5 * (x1 + x2);
-    const double surface = surfaceOverElement(c, e, middle);
-    Matrix12d K;
-    const Vector12d residual = elementMorisonResidual(
-        x1, x2, c.configuration.velocity[a].head<3>(), c.configuration.velocity[b].head<3>(),
-        waterOf(a), waterOf(b), k, surface, c.velocityFactor, tangent ? &K : nullptr);
-    sink.addPair(a, b, residual, tangent ? &K : nullptr);
-    if (addedMass_ > 0) {
-      const AddedMassBlocks M = elementAddedMassBlocks(x1, x2, k, surface);
-      sink.addNodeMass(a, M.node1);
-      sink.addNodeMass(b, M.node2);
+  // kMorisonLanes elements at a time, in their order (morison.h).
+  MorisonElement batch[kMorisonLanes];
+  Vector12d residual[kMorisonLanes];
+  Matrix12d K[kMorisonLanes];
+  const int count = static_cast<int>(c.elements.size());
+  for (int first = 0; first < count; first += kMorisonLanes) {
+    const int size = std::min(kMorisonLanes, count - first);
+    for (int i = 0; i < size; ++i) {
+      const int e = c.elements[first + i];
+      const BeamElement& element = c.model.elements[e];
+      const int a = element.node[0], b = element.node[1];
+      MorisonElement& m = batch[i];
+      m.x1 = c.configuration.position[a];
+      m.x2 = c.configuration.position[b];
+      m.v1 = c.configuration.velocity[a].head<3>();
+      m.v2 = c.configuration.velocity[b].head<3>();
+      m.water1 = &waterOf(a);
+      m.water2 = &waterOf(b);
+      k.diameter = diameterOverride_ > 0 ? diameterOverride_ : c.model.sections[element.section].outerDiameter;
+      m.coefficients = k;
+      // The water surface over the element's middle: the wave's, or still water.
+      m.surface = surfaceOverElement(c, e, 0.5 * (m.x1 + m.x2));
+    }
+    elementMorisonResiduals(size, batch, c.velocityFactor, residual, tangent ? K : nullptr);
+    for (int i = 0; i < size; ++i) {
+      const BeamElement& element = c.model.elements[c.elements[first + i]];
+      const int a = element.node[0], b = element.node[1];
+      sink.addPair(a, b, residual[i], tangent ? &K[i] : nullptr);
+      if (addedMass_ > 0) {
+        const AddedMassBlocks M = elementAddedMassBlocks(batch[i].x1, batch[i].x2,
+                                                         batch[i].coefficients, batch[i].surface);
+        sink.addNodeMass(a, M.node1);
+        sink.addNodeMass(b, M.node2);
+      }
     }
   }
 }

@@ -95,6 +95,21 @@ Vector12d elementMorisonResidual(const Eigen::Vector3d& x1, const Eigen::Vector3
                                  const MorisonCoefficients& c, double surface,
                                  double velocityFactor, Matrix12d* K);
 
+// elementMorisonResidual for up to kMorisonLanes elements at once (count of them, 1 to 8), one per
+// AVX-512 lane (lanes.h): residual[i] and, when K is given, K[i] for elements[i], the same to
+// round-off (the compiler may fuse a multiply and an add in one and not the other), about three
+// times faster per element (tools/benchmarks/element_benchmark.cpp).
+struct MorisonElement {
+  Eigen::Vector3d x1, x2, v1, v2;
+  const WaterKinematics* water1 = nullptr;
+  const WaterKinematics* water2 = nullptr;
+  MorisonCoefficients coefficients;
+  double surface = 0;
+};
+constexpr int kMorisonLanes = 8;
+void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
+                             Vector12d* residual, Matrix12d* K);
+
 // The element's lumped added-mass matrix (kg), acting on the nodal accelerations [a1 alpha1 a2
 // alpha2]: rho C_a A L b_i (I - e1 e1^T) on node i's translational block (b_i the submersion factors
 // above: 1/2 each when fully wet), zero elsewhere. Rotational added inertia (and the moments of the

@@ -20,7 +20,8 @@
 //      (LAPACK band LU, the fallback and the previous solver);
 //  (e) buoyancyCall, morisonCall: one elementBuoyancy / elementMorison (the J-lay's pipe and
 //      coefficients), with and without the tangent, on an element fully under water and on one
-//      crossing the surface, cycling over 64 random states of each.
+//      crossing the surface, cycling over 64 random states of each; morisonResidualCall: what the
+//      hydrodynamics module calls, one element at a time and eight at once.
 //
 // The chain is a riser: a vertical steel pipe (Table 4's section, 1 m elements) hanging from a
 // clamped top under its own weight, started from a gently wavy shape (all local rotations nonzero)
@@ -446,6 +447,40 @@ void morisonCall(benchmark::State& state) {
   state.SetLabel(hydroLabel(crossing, tangent));
 }
 
+// What the hydrodynamics module calls: the residual with K = -(dF/dx + velocityFactor dF/dv), one
+// element at a time (range(2) = 0) or eight at once (1; the time is per element).
+void morisonResidualCall(benchmark::State& state) {
+  const bool crossing = state.range(0) != 0, tangent = state.range(1) != 0;
+  const bool eight = state.range(2) != 0;
+  pipelay::MorisonCoefficients c;
+  c.diameter = steelPipe().outerDiameter;
+  const std::vector<HydroElement> states = randomHydroElements(crossing);
+  pipelay::MorisonElement batch[pipelay::kMorisonLanes];
+  pipelay::Vector12d F[pipelay::kMorisonLanes];
+  pipelay::Matrix12d K[pipelay::kMorisonLanes];
+  size_t i = 0;
+  const double velocityFactor = 20.0;
+  for (auto _ : state) {
+    if (!eight) {
+      const HydroElement& s = states[i++ % states.size()];
+      F[0] = pipelay::elementMorisonResidual(s.x1, s.x2, s.v1, s.v2, s.water1, s.water2, c, 0.0,
+                                             velocityFactor, tangent ? &K[0] : nullptr);
+    } else {
+      for (int l = 0; l < pipelay::kMorisonLanes; ++l) {
+        const HydroElement& s = states[(i + l) % states.size()];
+        batch[l] = {s.x1, s.x2, s.v1, s.v2, &s.water1, &s.water2, c, 0.0};
+      }
+      i += pipelay::kMorisonLanes;
+      pipelay::elementMorisonResiduals(pipelay::kMorisonLanes, batch, velocityFactor, F,
+                                       tangent ? K : nullptr);
+    }
+    benchmark::DoNotOptimize(F);
+    benchmark::DoNotOptimize(K);
+  }
+  state.SetItemsProcessed(state.iterations() * (eight ? pipelay::kMorisonLanes : 1));
+  state.SetLabel(std::string(hydroLabel(crossing, tangent)) + (eight ? ", 8 at once" : ""));
+}
+
 void elementArguments(benchmark::internal::Benchmark* b) {
   for (int implementation = 0; implementation < 2; ++implementation)
     for (int tangent : {1, 0}) b->Args({implementation, tangent});
@@ -453,6 +488,11 @@ void elementArguments(benchmark::internal::Benchmark* b) {
 void hydroArguments(benchmark::internal::Benchmark* b) {
   for (int crossing = 0; crossing < 2; ++crossing)
     for (int tangent : {1, 0}) b->Args({crossing, tangent});
+}
+void hydroBatchArguments(benchmark::internal::Benchmark* b) {
+  for (int crossing = 0; crossing < 2; ++crossing)
+    for (int tangent : {1, 0})
+      for (int eight : {0, 1}) b->Args({crossing, tangent, eight});
 }
 void chainArguments(benchmark::internal::Benchmark* b) {
   for (long long elements : kChainLengths) b->Args({elements});
@@ -473,6 +513,7 @@ BENCHMARK(elementCall)->Apply(elementArguments)->Unit(benchmark::kMicrosecond);
 BENCHMARK(elementBatchCall)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(buoyancyCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(morisonCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
+BENCHMARK(morisonResidualCall)->Apply(hydroBatchArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(assembly)->Apply(chainArguments)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(elementLoop)->Apply(chainAndImplementationArguments)->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
