@@ -241,7 +241,7 @@ TEST(CorotationalElement, FastMatchesReferenceForOtherSectionsAndAtRest) {
   EXPECT_LT(relativeDifference(fast.tangent, oracle.tangent), 1e-10);
 }
 
-// The eight-at-once path (what the beam module uses) against one element at a time: the same
+// The eight-at-once paths (what the beam module uses) against one element at a time: the same
 // operations on each lane, so the same values to round-off (the compiler may fuse a multiply and
 // an add in one and not the other: 1e-13 is a few hundred ulps of the largest entry, far below the
 // 1e-10 to which the fast element matches the oracle). Batches of every size 1 to 8 (the lanes
@@ -260,6 +260,16 @@ TEST(CorotationalElement, EightAtOnceMatchOneAtATime) {
         stiffness[i] = sections[(i + trial) % 3];
         nodes[i] = (trial + i) % 4 == 0 ? randomLargeRotationState(rng, length[i], 0.05)
                                          : randomLargeRotationState(rng, length[i]);
+      }
+      // The section alone, eight at a time (the beam module's results and checks).
+      CorotationalSection sections[kElementLanes];
+      evaluateCorotationalSections(count, nodes, length, stiffness, sections);
+      for (int i = 0; i < count; ++i) {
+        const CorotationalSection one = evaluateCorotationalSection(nodes[i], length[i], stiffness[i]);
+        EXPECT_LT(relativeDifference(sections[i].localForce, one.localForce), 1e-13) << i;
+        EXPECT_LT(relativeDifference(sections[i].localDeformation, one.localDeformation), 1e-13) << i;
+        EXPECT_LT((sections[i].frame - one.frame).norm(), 1e-14) << i;
+        EXPECT_NEAR(sections[i].length, one.length, 1e-15 * one.length) << i;
       }
       for (bool tangent : {true, false}) {
         CorotationalResponse batch[kElementLanes];

@@ -103,33 +103,54 @@ void CorotationalBeam::addElement(const EvaluationContext& c, int e, const Corot
   sink.addRoundOff(b, roundOff);
 }
 
-const CorotationalSection& CorotationalBeam::sectionOf(const EvaluationContext& c, int e) const {
-  const BeamElement& element = c.model.elements[e];
-  const ElementNodes nodes = nodesOf(c, element);
-  const BeamStiffness stiffness = stiffnessOf(c, element);
+void CorotationalBeam::refreshSections(const EvaluationContext& c) const {
   if (static_cast<int>(lastSections_.size()) != c.model.elementCount())
     lastSections_.assign(c.model.elementCount(), {});
-  LastSection& last = lastSections_[e];
-  if (!last.known || !sameNodes(last.nodes, nodes) || last.restLength != element.restLength ||
-      last.stiffness.EA != stiffness.EA || last.stiffness.EI != stiffness.EI ||
-      last.stiffness.GJ != stiffness.GJ) {
-    last.section = evaluateCorotationalSection(nodes, element.restLength, stiffness);
-    last.nodes = nodes;
-    last.restLength = element.restLength;
-    last.stiffness = stiffness;
-    last.known = true;
+  // The stale ones, kElementLanes at a time.
+  int stale[kElementLanes];
+  ElementNodes nodes[kElementLanes];
+  double restLength[kElementLanes];
+  BeamStiffness stiffness[kElementLanes];
+  CorotationalSection section[kElementLanes];
+  int count = 0;
+  const auto evaluate = [&] {
+    evaluateCorotationalSections(count, nodes, restLength, stiffness, section);
+    for (int i = 0; i < count; ++i) {
+      LastSection& last = lastSections_[stale[i]];
+      last.section = section[i];
+      last.nodes = nodes[i];
+      last.restLength = restLength[i];
+      last.stiffness = stiffness[i];
+      last.known = true;
+    }
+    count = 0;
+  };
+  for (int e : c.elements) {
+    const BeamElement& element = c.model.elements[e];
+    const ElementNodes x = nodesOf(c, element);
+    const BeamStiffness k = stiffnessOf(c, element);
+    const LastSection& last = lastSections_[e];
+    if (last.known && sameNodes(last.nodes, x) && last.restLength == element.restLength &&
+        last.stiffness.EA == k.EA && last.stiffness.EI == k.EI && last.stiffness.GJ == k.GJ)
+      continue;
+    stale[count] = e;
+    nodes[count] = x;
+    restLength[count] = element.restLength;
+    stiffness[count] = k;
+    if (++count == kElementLanes) evaluate();
   }
-  return last.section;
+  if (count > 0) evaluate();
 }
 
 std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
   // The angle of a rotation is acos((trace - 1) / 2): compared by its cosine, without an acos per
   // node at every accepted step.
   static const double minCosine = std::cos(kMaxFrameAngle);
+  refreshSections(c);
   for (int e : c.elements) {
     // A cable's bending stiffness only steadies the solve: how its ends turn does not matter.
     if (c.model.sections[c.model.elements[e].section].cable) continue;
-    const CorotationalSection& r = sectionOf(c, e);
+    const CorotationalSection& r = lastSections_[e].section;
     // The sines of (3) alias: a triad turned 150 degrees from the element frame reads as 30. Past
     // 90 degrees between a nodal triad and the frame the element is not a pipe any more.
     const BeamElement& element = c.model.elements[e];
@@ -155,8 +176,9 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
 void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const int n = c.model.elementCount();
   std::vector<double> tension(n), torsion(n), moment1(n), moment2(n), curvature(n), strain(n);
+  refreshSections(c);
   for (int e : c.elements) {  // released elements report zeros
-    const CorotationalSection& r = sectionOf(c, e);
+    const CorotationalSection& r = lastSections_[e].section;
     const PipeSection& section = c.model.sections[c.model.elements[e].section];
     const Vector7d& f = r.localForce;
     tension[e] = f[3];

@@ -34,15 +34,13 @@ class CorotationalBeam : public PhysicsModule {
   static constexpr double kMaxFrameAngle = 1.2;     // rad, nodal triad to element frame, any axis
 
  private:
-  // Element e's local state in c: computed once per state of its nodes, because checkConverged
-  // and addElementResults read it at the same accepted state, in every step of a dynamic stage
-  // (2 % of a J-lay time step for the second evaluation). Kept with the nodes' state and the rest
-  // length it came from, and compared bit for bit; like those two functions, for the stage's own
-  // thread only (evaluations, which may run on two threads, do not use it).
-  const CorotationalSection& sectionOf(const EvaluationContext& c, int e) const;
-  // Element e's evaluated response r, with Rayleigh damping when asked, into the sink.
-  void addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
-                  ContributionSink& sink) const;
+  // The local state of c's elements (lastSections_[e]): computed once per state of an element's
+  // nodes, eight at a time, because checkConverged and addElementResults read it at the same
+  // accepted state, in every step of a dynamic stage (2 % of a J-lay time step for the second
+  // evaluation). Kept with the nodes' state and the rest length it came from, and compared bit
+  // for bit; like those two functions, for the stage's own thread only (evaluations, which may
+  // run on two threads, do not use it).
+  void refreshSections(const EvaluationContext& c) const;
   struct LastSection {
     bool known = false;
     ElementNodes nodes;
@@ -51,6 +49,9 @@ class CorotationalBeam : public PhysicsModule {
     CorotationalSection section;
   };
   mutable std::vector<LastSection> lastSections_;
+  // Element e's evaluated response r, with Rayleigh damping when asked, into the sink.
+  void addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
+                  ContributionSink& sink) const;
 };
 
 }  // namespace pipelay

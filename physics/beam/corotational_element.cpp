@@ -650,11 +650,46 @@ struct Kernel {
 };
 
 // Lane l of a matrix of lanes into field(out[l]) for the first count elements.
-template <typename Packed, typename Field>
-void unpack(const Packed& lanes, int count, CorotationalResponse* out, Field field) {
+template <typename Packed, typename Out, typename Field>
+void unpack(const Packed& lanes, int count, Out* out, Field field) {
   double* to[Lanes::kCount];
   for (int l = 0; l < count; ++l) to[l] = field(out[l]).data();
   unpackLanes(lanes.data(), static_cast<int>(lanes.size()), count, to);
+}
+
+// Element l into lane l; the lanes from count on repeat the first element.
+struct PackedElements {
+  ElementNodesOf<Lanes> nodes;
+  BeamStiffnessOf<Lanes> stiffness;
+  Lanes restLength;
+  PackedElements(int count, const ElementNodes* x, const double* length, const BeamStiffness* k) {
+    if (count < 1 || count > kElementLanes)
+      throw std::invalid_argument("corotational element: 1 to 8 elements at once");
+    static_assert(Lanes::kCount == kElementLanes);
+    for (int l = 0; l < Lanes::kCount; ++l) {
+      const int e = l < count ? l : 0;
+      for (int i = 0; i < 3; ++i) {
+        nodes.x1[i].set(l, x[e].x1[i]);
+        nodes.x2[i].set(l, x[e].x2[i]);
+      }
+      for (int i = 0; i < 4; ++i) {
+        nodes.q1.coeffs()[i].set(l, x[e].q1.coeffs()[i]);
+        nodes.q2.coeffs()[i].set(l, x[e].q2.coeffs()[i]);
+      }
+      stiffness.EA.set(l, k[e].EA);
+      stiffness.EI.set(l, k[e].EI);
+      stiffness.GJ.set(l, k[e].GJ);
+      restLength.set(l, length[e]);
+    }
+  }
+};
+
+template <typename Out>
+void unpackSection(const CorotationalSectionOf<Lanes>& r, int count, Out* out) {
+  unpack(r.localDeformation, count, out, [](Out& o) -> auto& { return o.localDeformation; });
+  unpack(r.localForce, count, out, [](Out& o) -> auto& { return o.localForce; });
+  unpack(r.frame, count, out, [](Out& o) -> auto& { return o.frame; });
+  for (int l = 0; l < count; ++l) out[l].length = r.length[l];
 }
 
 }  // namespace
@@ -674,37 +709,19 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
 void evaluateCorotationalElements(int count, const ElementNodes* nodes, const double* restLength,
                                   const BeamStiffness* stiffness, bool wantTangent,
                                   CorotationalResponse* out) {
-  if (count < 1 || count > kElementLanes)
-    throw std::invalid_argument("evaluateCorotationalElements: 1 to 8 elements");
-  static_assert(Lanes::kCount == kElementLanes);
-  // Element l into lane l; the lanes from count on repeat the first element.
-  ElementNodesOf<Lanes> x;
-  BeamStiffnessOf<Lanes> k;
-  Lanes length;
-  for (int l = 0; l < Lanes::kCount; ++l) {
-    const int e = l < count ? l : 0;
-    for (int i = 0; i < 3; ++i) {
-      x.x1[i].set(l, nodes[e].x1[i]);
-      x.x2[i].set(l, nodes[e].x2[i]);
-    }
-    for (int i = 0; i < 4; ++i) {
-      x.q1.coeffs()[i].set(l, nodes[e].q1.coeffs()[i]);
-      x.q2.coeffs()[i].set(l, nodes[e].q2.coeffs()[i]);
-    }
-    k.EA.set(l, stiffness[e].EA);
-    k.EI.set(l, stiffness[e].EI);
-    k.GJ.set(l, stiffness[e].GJ);
-    length.set(l, restLength[e]);
-  }
+  const PackedElements in(count, nodes, restLength, stiffness);
   CorotationalResponseOf<Lanes> r;
-  Kernel<Lanes>::evaluate(x, length, k, wantTangent, r);
+  Kernel<Lanes>::evaluate(in.nodes, in.restLength, in.stiffness, wantTangent, r);
+  unpackSection(r, count, out);
   using Out = CorotationalResponse;
-  unpack(r.localDeformation, count, out, [](Out& o) -> auto& { return o.localDeformation; });
-  unpack(r.localForce, count, out, [](Out& o) -> auto& { return o.localForce; });
-  unpack(r.frame, count, out, [](Out& o) -> auto& { return o.frame; });
   unpack(r.force, count, out, [](Out& o) -> auto& { return o.force; });
   if (wantTangent) unpack(r.tangent, count, out, [](Out& o) -> auto& { return o.tangent; });
-  for (int l = 0; l < count; ++l) out[l].length = r.length[l];
+}
+
+void evaluateCorotationalSections(int count, const ElementNodes* nodes, const double* restLength,
+                                  const BeamStiffness* stiffness, CorotationalSection* out) {
+  const PackedElements in(count, nodes, restLength, stiffness);
+  unpackSection(Kernel<Lanes>::section(in.nodes, in.restLength, in.stiffness), count, out);
 }
 
 }  // namespace pipelay

@@ -64,5 +64,8 @@ void evaluateCorotationalElements(int count, const ElementNodes* nodes, const do
 // checks. The same values, bit for bit, as evaluateCorotationalElement's; the same domain.
 CorotationalSection evaluateCorotationalSection(const ElementNodes& nodes, double restLength,
                                                 const BeamStiffness& stiffness);
+// The same for up to kElementLanes elements at once, as evaluateCorotationalElements.
+void evaluateCorotationalSections(int count, const ElementNodes* nodes, const double* restLength,
+                                  const BeamStiffness* stiffness, CorotationalSection* out);
 
 }  // namespace pipelay
