@@ -186,6 +186,56 @@ TEST(Buoyancy, AnalyticTangentEqualsTheDualNumberOraclesAtRandomStates) {
       }
 }
 
+TEST(Buoyancy, EightAtOnceMatchOneAtATime) {
+  // elementBuoyancies (what the buoyancy module calls) against elementBuoyancy for every batch
+  // size 1 to 8 and every option: the same operations per lane (wet or dry nodes and capped ends
+  // as factors 0 or 1), so the same values to round-off (1e-13 of the largest entry, as against
+  // the oracle above). Side by side in a batch: elements under water, cut by the surface either
+  // way, in air, capped at either end or not, two q_b and rest lengths.
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double depths[][2] = {{-30, -25}, {-3, 2}, {4, -1.5}, {3, 5}, {0.0, -2}};
+  for (int options = 0; options < 16; ++options)
+    for (int count = 1; count <= kBuoyancyLanes; ++count) {
+      const BuoyancyOptions o{(options & 1) != 0, (options & 2) != 0, (options & 4) != 0,
+                              (options & 8) != 0};
+      BuoyancyElement batch[kBuoyancyLanes];
+      for (int i = 0; i < count; ++i) {
+        const auto& z = depths[(i + options) % 5];
+        BuoyancyElement& e = batch[i];
+        e.x1 = Eigen::Vector3d(u(rng), u(rng), z[0]);
+        e.x2 = Eigen::Vector3d(8 + u(rng), 2 * u(rng), z[1]);
+        const Eigen::Vector3d chord = (e.x2 - e.x1).normalized();
+        e.axis1 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        e.axis2 = rotationMatrix(0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))) * chord;
+        e.qb = i % 2 ? kQb : -0.4 * kQb;
+        e.surface = 0.0;
+        e.firstIsEnd = (i + count) % 3 == 0;
+        e.lastIsEnd = (i + count) % 4 == 1;
+        e.restLength = i % 3 ? 8.5 : 7.9;
+      }
+      for (bool tangent : {true, false}) {
+        Vector12d F[kBuoyancyLanes];
+        Matrix12d K[kBuoyancyLanes];
+        elementBuoyancies(count, batch, o, F, tangent ? K : nullptr);
+        for (int i = 0; i < count; ++i) {
+          const BuoyancyElement& e = batch[i];
+          Matrix12d oneK;
+          const Vector12d one =
+              elementBuoyancy(e.x1, e.x2, e.axis1, e.axis2, e.qb, e.surface, e.firstIsEnd,
+                              e.lastIsEnd, o, tangent ? &oneK : nullptr, e.restLength);
+          const std::string where = "options " + std::to_string(options) + " count " +
+                                    std::to_string(count) + " lane " + std::to_string(i);
+          EXPECT_LE((F[i] - one).cwiseAbs().maxCoeff(), 1e-13 * one.cwiseAbs().maxCoeff()) << where;
+          if (tangent) {
+            EXPECT_LE((K[i] - oneK).cwiseAbs().maxCoeff(), 1e-13 * oneK.cwiseAbs().maxCoeff())
+                << where;
+          }
+        }
+      }
+    }
+}
+
 TEST(Buoyancy, EffectiveTensionModelGetsArchimedesAcrossAJointOfTwoSections) {
   // A pipe (100 m, D = 0.32385 m) and a wire (50 m, D = 0.064 m) in one line inclined at 30
   // degrees, submerged and held at every node: the supports hold exactly Archimedes' force on the

@@ -57,6 +57,20 @@ Vector12d elementBuoyancy(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                           const BuoyancyOptions& options, Matrix12d* dF,
                           double restLength = 0);
 
+// elementBuoyancy for up to kBuoyancyLanes elements at once (count of them, 1 to 8), one per
+// AVX-512 lane (lanes.h): force[i] and, when dF is given, dF[i] for elements[i], the same to
+// round-off (the compiler may fuse a multiply and an add in one and not the other). Every element
+// needs its rest length (> 0).
+struct BuoyancyElement {
+  Eigen::Vector3d x1, x2, axis1, axis2;
+  double qb = 0, surface = 0;
+  bool firstIsEnd = false, lastIsEnd = false;
+  double restLength = 0;
+};
+constexpr int kBuoyancyLanes = 8;
+void elementBuoyancies(int count, const BuoyancyElement* elements, const BuoyancyOptions& options,
+                       Vector12d* force, Matrix12d* dF);
+
 class Buoyancy : public PhysicsModule {
  public:
   Buoyancy(const ModuleParameters& parameters, const Model& model);
