@@ -386,6 +386,9 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
 }
 
 void StageWriter::recordStep(const StepRecord& record) {
+  // Room for a batch at once: grown from empty after every hand-over, the vector was reallocated
+  // six times per batch.
+  if (pendingSteps_.empty()) pendingSteps_.reserve(kBatch);
   pendingSteps_.push_back(record);
   if (pendingSteps_.size() == kBatch) formatPendingSteps();
 }
@@ -438,6 +441,7 @@ void StageWriter::recordHistory(double time, const std::vector<double>& values) 
   if (!historyStarted_ || values.size() != historyValues_)
     throw std::logic_error("StageWriter::recordHistory: " + std::to_string(values.size()) +
                            " values for " + std::to_string(historyValues_) + " columns");
+  if (pendingHistory_.empty()) pendingHistory_.reserve(kBatch);  // as recordStep
   pendingHistory_.push_back({time, values, historyValueOf_});
   if (pendingHistory_.size() == kBatch) formatPendingHistory();
 }

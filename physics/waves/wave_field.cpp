@@ -175,7 +175,7 @@ void WaveField::ComponentArrays::append(const WaveComponent& c, double amplitude
   awk.push_back(w * c.waveNumber);
   aw2k.push_back(w * c.frequency * c.waveNumber);
   // -expm1 keeps the denominator accurate for small kd (shallow water).
-  depthScale.push_back(water.deep() ? 1.0 : -std::expm1(-2 * c.waveNumber * water.depth));
+  inverseDepthScale.push_back(water.deep() ? 1.0 : -1.0 / std::expm1(-2 * c.waveNumber * water.depth));
 }
 
 WaveField::WaveField(const WaterColumn& water, std::vector<WaveComponent> components)
@@ -307,8 +307,8 @@ PIPELAY_SEA_KERNEL void WaveField::depthProfiles(double z, Scratch& w) const {
   exponential(w.exponent.data(), n, w.s.data());
   for (int i = 0; i < n; ++i) {
     const double e1 = w.c[i], e2 = w.s[i];
-    w.c[i] = (e1 + e2) / arrays_.depthScale[i];
-    w.s[i] = (e1 - e2) / arrays_.depthScale[i];
+    w.c[i] = (e1 + e2) * arrays_.inverseDepthScale[i];
+    w.s[i] = (e1 - e2) * arrays_.inverseDepthScale[i];
   }
 }
 

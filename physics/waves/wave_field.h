@@ -219,7 +219,9 @@ class WaveField {
     std::vector<double> omega, k, eps;       // the phase theta = w t - k xbar + eps
     std::vector<double> a, ak;               // surface height and slope
     std::vector<double> aw, aw2, awk, aw2k;  // velocity, acceleration and their gradients
-    std::vector<double> depthScale;          // finite depth: 1 - e^{-2kd} (see depthProfiles)
+    // finite depth: 1 / (1 - e^{-2kd}) (see depthProfiles: a product per component and point
+    // instead of a quotient)
+    std::vector<double> inverseDepthScale;
     // c's constants with the given amplitude: c's own, or 0 for a run's padding.
     void append(const WaveComponent& c, double amplitude, const WaterColumn& water);
     int size() const { return static_cast<int>(omega.size()); }
