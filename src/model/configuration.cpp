@@ -23,11 +23,14 @@ Eigen::Quaterniond rotationQuaternion(const Eigen::Vector3d& theta) {
   const double angle = theta.norm();
   const double half = 0.5 * angle;
   double c, s;
-  if (angle < 1e-4) {
-    // sin(a/2)/a and cos(a/2) by their series, where the quotient loses digits (both exact to
-    // round-off: the next terms are below 1e-19).
-    c = 1 - 0.5 * half * half;
-    s = 0.5 - angle * angle / 48.0;
+  if (angle < 0.1) {
+    // sin(a/2)/a and cos(a/2) by their Taylor series in h = a/2 to h^10: the omitted terms are
+    // below 1e-24 of the result for h < 0.05, so both are exact to round-off, where the quotient
+    // loses digits for small a, and without a call (a Newton iterate's rotation increments, at
+    // every node in every evaluation, are far smaller than 0.1 rad).
+    const double z = half * half;
+    c = 1 + z * (-1.0 / 2 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800)))));
+    s = 0.5 * (1 + z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800))))));
   } else {
     // One call for both (rotations are composed at every node in every evaluation).
     ::sincos(half, &s, &c);
