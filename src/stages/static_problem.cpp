@@ -222,21 +222,21 @@ void StaticProblem::gather(const Configuration& trial, Part& part, double* resid
   auto chunked = [&](const PhysicsModule& m) {
     return m.elementWise() && !(stepEndResidual && m.actsAtStepEnd());
   };
-  std::vector<double>& seconds = part.moduleSeconds;
-  seconds.assign(modules_.size(), 0.0);
+  std::vector<std::uint64_t>& ticks = part.moduleTicks;
+  ticks.assign(modules_.size(), 0);
   for (size_t first = 0; first < part.elements.size(); first += ElementSums::kCapacity) {
     const size_t count = std::min<size_t>(ElementSums::kCapacity, part.elements.size() - first);
     part.chunk.assign(part.elements.begin() + first, part.elements.begin() + first + count);
     const EvaluationContext chunkContext = evaluationContext(trial, part.chunk);
     part.sums.begin(model_, part.chunk.data(), static_cast<int>(count));
     // One clock reading between two modules ends the one and starts the next.
-    auto last = std::chrono::steady_clock::now();
+    std::uint64_t last = TickClock::now();
     for (size_t m = 0; m < modules_.size(); ++m) {
       if (!active(*modules_[m]) || !chunked(*modules_[m])) continue;
       part.sums.nextModule();
       modules_[m]->addContributions(chunkContext, part.sums);
-      const auto now = std::chrono::steady_clock::now();
-      seconds[m] += std::chrono::duration<double>(now - last).count();
+      const std::uint64_t now = TickClock::now();
+      ticks[m] += now - last;
       last = now;
     }
     part.sums.flush();
@@ -244,7 +244,7 @@ void StaticProblem::gather(const Configuration& trial, Part& part, double* resid
   for (size_t m = 0; m < modules_.size(); ++m) {
     if (!active(*modules_[m])) continue;
     if (chunked(*modules_[m])) {
-      part.times[m]->seconds += seconds[m];
+      part.times[m]->ticks += ticks[m];
       ++part.times[m]->calls;
       continue;
     }
@@ -291,6 +291,7 @@ void StaticProblem::assemble(const Configuration& trial, double* residual, doubl
     // The second part's module times join the first's (its calls are the same evaluations).
     for (size_t m = 0; m < modules_.size(); ++m) {
       moduleTime_[m]->seconds += parts_[1]->ownTimes[m].seconds;
+      moduleTime_[m]->ticks += parts_[1]->ownTimes[m].ticks;
       parts_[1]->ownTimes[m] = {};
     }
   }

@@ -159,7 +159,7 @@ class StaticProblem : public NonlinearProblem {
     ElementSums sums;  // the element-wise modules' contributions, into `assembler`
     std::vector<int> elements;
     std::vector<int> chunk;             // gather's scratch: the elements of one ElementSums chunk
-    std::vector<double> moduleSeconds;  // and each module's time over the chunks
+    std::vector<std::uint64_t> moduleTicks;  // and each module's time over the chunks (TickClock)
     std::vector<Timers::Entry*> times;  // per module
     std::vector<Timers::Entry> ownTimes;  // the worker's part: where `times` point
   };

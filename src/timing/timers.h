@@ -3,17 +3,42 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <string>
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
 
 namespace pipelay {
+
+// The clock of the timers read at every evaluation: the processor's time-stamp counter (10.6 ns a
+// reading on the EPYC sandbox, against 26.6 ns for steady_clock, some 70 readings per J-lay time
+// step), in ticks that secondsPerTick() turns into seconds. x86-64 processors of the last fifteen
+// years count it at a constant rate in every power state (constant_tsc, nonstop_tsc); elsewhere it
+// is steady_clock in nanoseconds.
+struct TickClock {
+  static std::uint64_t now() {
+#if defined(__x86_64__)
+    return __rdtsc();
+#else
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch()).count();
+#endif
+  }
+  // Seconds per tick, measured against steady_clock from the program's start to this call: to a
+  // part in 10^5 after 10 ms (both clocks read to ~30 ns), when the timers report.
+  static double secondsPerTick();
+};
 
 class Timers {
  public:
   // Cache-line aligned: two threads update different entries at the same time (see entry()).
   struct alignas(64) Entry {
-    double seconds = 0;
+    double seconds = 0;       // timed in seconds (add())
+    std::uint64_t ticks = 0;  // timed by TickClock (ScopedTimer, the assembly's module times)
     long long calls = 0;
+    double totalSeconds() const { return seconds + ticks * TickClock::secondsPerTick(); }
   };
   void add(const std::string& name, double seconds, long long calls = 1) {
     Entry& e = entry(name);
@@ -36,10 +61,9 @@ class Timers {
 class ScopedTimer {
  public:
   ScopedTimer(Timers& timers, const std::string& name) : ScopedTimer(timers.entry(name)) {}
-  explicit ScopedTimer(Timers::Entry& entry)
-      : entry_(entry), start_(std::chrono::steady_clock::now()) {}
+  explicit ScopedTimer(Timers::Entry& entry) : entry_(entry), start_(TickClock::now()) {}
   ~ScopedTimer() {
-    entry_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    entry_.ticks += TickClock::now() - start_;
     ++entry_.calls;
   }
   ScopedTimer(const ScopedTimer&) = delete;
@@ -47,7 +71,7 @@ class ScopedTimer {
 
  private:
   Timers::Entry& entry_;
-  std::chrono::steady_clock::time_point start_;
+  std::uint64_t start_;
 };
 
 }  // namespace pipelay
