@@ -91,11 +91,34 @@ struct ElementResults {
   std::vector<std::string> names;                // column names, e.g. "wall tension"
   std::vector<std::string> units;                // SI units, e.g. "N"
   std::vector<std::vector<double>> values;       // values[column][element]
-  void addColumn(std::string name, std::string unit, std::vector<double>&& column) {
-    names.push_back(std::move(name));
-    units.push_back(std::move(unit));
-    values.push_back(std::move(column));
+  // A column of `elements` zeros after those added so far, for the module to fill; its index.
+  // Between refill() and finish() the columns are added again: one at the same place with the
+  // same name keeps its storage, so that a dynamic stage refills its results at every step
+  // without allocating.
+  int addColumn(const char* name, const char* unit, int elements) {
+    const size_t at = added_++;
+    if (at < names.size() && names[at] == name && units[at] == unit) {
+      values[at].assign(elements, 0.0);
+    } else {
+      names.resize(at);
+      units.resize(at);
+      values.resize(at);
+      names.emplace_back(name);
+      units.emplace_back(unit);
+      values.emplace_back(elements, 0.0);
+    }
+    return static_cast<int>(at);
   }
+  void refill() { added_ = 0; }
+  // The columns not added again since refill() are dropped.
+  void finish() {
+    names.resize(added_);
+    units.resize(added_);
+    values.resize(added_);
+  }
+
+ private:
+  size_t added_ = 0;
 };
 
 // One figure of a run's summary, printed as "label: value unit".

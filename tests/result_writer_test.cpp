@@ -133,8 +133,9 @@ struct Fixture {
           Eigen::Quaterniond(Eigen::AngleAxisd(0.1 + 0.2 * n, axis)) * model.referenceRotation[n];
     }
 
-    results.addColumn("wall tension", "N", {1.0e6 / 3.0, -2.0e5 / 7.0});
-    results.addColumn("bending moment", "N m", {std::sqrt(3.0) * 1e4, -std::acos(-1.0)});
+    results.values[results.addColumn("wall tension", "N", 2)] = {1.0e6 / 3.0, -2.0e5 / 7.0};
+    results.values[results.addColumn("bending moment", "N m", 2)] = {std::sqrt(3.0) * 1e4,
+                                                                    -std::acos(-1.0)};
 
     reactions.assign(3, Vector6d::Zero());
     for (int k = 0; k < 6; ++k) reactions[0](k) = (k + 1) * 1000.0 / 3.0;
@@ -453,7 +454,7 @@ TEST(ResultWriter, RowsOfManyStepsKeepTheirOrderAcrossBatches) {
 TEST(ResultWriter, MismatchedElementColumnIsRejected) {
   TempDir temp("pipelay_result_writer");
   Fixture f;
-  f.results.addColumn("strain", "-", {1.0});
+  f.results.values[f.results.addColumn("strain", "-", 1)] = {1.0};
   StageWriter writer(temp.path().string(), 0, "s", OutputSpec{});
   EXPECT_THROW(writer.writeFrame(1.0, f.model, f.configuration, f.results, f.reactions),
                std::runtime_error);

@@ -9,23 +9,30 @@ namespace pipelay {
 namespace {
 
 TEST(Timers, TickClockSecondsAgreeWithSteadyClock) {
-  // A ScopedTimer and steady_clock around the same 30 ms of work: the same interval, so the same
-  // seconds to the two clocks' reading times (~100 ns) and the calibration's part in 10^5 (the
+  // A ScopedTimer around 30 ms of work, bracketed by steady_clock inside its scope and outside
+  // it: its seconds lie between the two, to the calibration's accuracy (a part in 10^4 here: the
   // test binary has run for more than 30 ms when the timer reports). Not a wall-time assertion:
-  // both clocks measure one interval, whatever it takes.
+  // the clocks measure the same interval, however long it takes; a preemption only widens the
+  // outer bracket.
   Timers timers;
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto outerStart = Clock::now();
+  Clock::time_point innerStart, innerEnd;
   {
     ScopedTimer timer(timers, "work");
+    innerStart = Clock::now();
     volatile double x = 0;
-    while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(30)) x = x + 1;
+    while (Clock::now() - innerStart < std::chrono::milliseconds(30)) x = x + 1;
+    innerEnd = Clock::now();
   }
-  const double measured =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto outerEnd = Clock::now();
+  const double inner = std::chrono::duration<double>(innerEnd - innerStart).count();
+  const double outer = std::chrono::duration<double>(outerEnd - outerStart).count();
   const Timers::Entry& e = timers.entries().at("work");
   EXPECT_EQ(e.calls, 1);
   EXPECT_GT(e.ticks, 0u);
-  EXPECT_NEAR(e.totalSeconds(), measured, 1e-3 * measured + 2e-6);
+  EXPECT_GE(e.totalSeconds(), inner * (1 - 1e-4));
+  EXPECT_LE(e.totalSeconds(), outer * (1 + 1e-4));
   // Seconds added as seconds stay as they are.
   timers.add("added", 0.25, 2);
   EXPECT_EQ(timers.entries().at("added").totalSeconds(), 0.25);

@@ -175,30 +175,30 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
 
 void CorotationalBeam::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const int n = c.model.elementCount();
-  std::vector<double> tension(n), torsion(n), moment1(n), moment2(n), curvature(n), strain(n);
+  const int tension = results.addColumn("wall tension", "N", n);
+  const int torsion = results.addColumn("torsion", "N m", n);
+  const int moment1 = results.addColumn("bending moment node 1", "N m", n);
+  const int moment2 = results.addColumn("bending moment node 2", "N m", n);
+  const int curvature = results.addColumn("curvature", "1/m", n);
+  const int strain = results.addColumn("strain", "-", n);
+  std::vector<std::vector<double>>& v = results.values;
   refreshSections(c);
   for (int e : c.elements) {  // released elements report zeros
     const CorotationalSection& r = lastSections_[e].section;
     const PipeSection& section = c.model.sections[c.model.elements[e].section];
     const Vector7d& f = r.localForce;
-    tension[e] = f[3];
-    torsion[e] = f[4];  // twisting moment carried by the element (at its second node)
+    v[tension][e] = f[3];
+    v[torsion][e] = f[4];  // twisting moment carried by the element (at its second node)
     // Bending moments in the element at each end: the local forces are those the element exerts
     // on its nodes' rotations, so the section moment at node 1 is -f, at node 2 +f.
-    moment1[e] = std::hypot(f[1], f[2]);
-    moment2[e] = std::hypot(f[5], f[6]);
-    const double maxMoment = std::max(moment1[e], moment2[e]);
-    curvature[e] = section.EI > 0 ? maxMoment / section.EI : 0.0;
+    v[moment1][e] = std::hypot(f[1], f[2]);
+    v[moment2][e] = std::hypot(f[5], f[6]);
+    const double maxMoment = std::max(v[moment1][e], v[moment2][e]);
+    v[curvature][e] = section.EI > 0 ? maxMoment / section.EI : 0.0;
     // The paper's "maximum strain": axial strain plus the bending strain at the outer fibre (not
     // for a cable: its wires do not bend as one section).
-    strain[e] = f[3] / section.EA + (section.cable ? 0.0 : 0.5 * section.outerDiameter * curvature[e]);
+    v[strain][e] = f[3] / section.EA + (section.cable ? 0.0 : 0.5 * section.outerDiameter * v[curvature][e]);
   }
-  results.addColumn("wall tension", "N", std::move(tension));
-  results.addColumn("torsion", "N m", std::move(torsion));
-  results.addColumn("bending moment node 1", "N m", std::move(moment1));
-  results.addColumn("bending moment node 2", "N m", std::move(moment2));
-  results.addColumn("curvature", "1/m", std::move(curvature));
-  results.addColumn("strain", "-", std::move(strain));
 }
 
 }  // namespace pipelay

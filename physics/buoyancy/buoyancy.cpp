@@ -317,13 +317,15 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
 }
 
 void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& results) const {
-  const auto wall = std::find(results.names.begin(), results.names.end(), "wall tension");
-  if (wall == results.names.end()) return;  // no beam, no tension to correct
-  std::vector<double>& tension = results.values[wall - results.names.begin()];
-  const auto strainColumn = std::find(results.names.begin(), results.names.end(), "strain");
-  std::vector<double>* strain =
-      strainColumn == results.names.end() ? nullptr : &results.values[strainColumn - results.names.begin()];
-  std::vector<double> effective(tension.size());
+  const auto column = [&](const char* name) {
+    const auto it = std::find(results.names.begin(), results.names.end(), name);
+    return it == results.names.end() ? -1 : static_cast<int>(it - results.names.begin());
+  };
+  const int wall = column("wall tension");
+  if (wall < 0) return;  // no beam, no tension to correct
+  const int strain = column("strain");
+  const int effective = results.addColumn("effective tension", "N", c.model.elementCount());
+  std::vector<double>& tension = results.values[wall];
   const Environment& env = c.environment;
   for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
@@ -333,14 +335,13 @@ void Buoyancy::addElementResults(const EvaluationContext& c, ElementResults& res
     const double depth = std::max(0.0, env.surfaceLevel - zMid);
     const double qb = env.gravity * (s.outerArea() * env.waterDensity - s.innerArea() * s.contentsDensity);
     if (options_.effectiveTension) {  // the beam carries the effective tension
-      effective[e] = tension[e];
+      results.values[effective][e] = tension[e];
       tension[e] -= qb * depth;
-      if (strain) (*strain)[e] -= qb * depth / s.EA;  // the wall's strain
+      if (strain >= 0) results.values[strain][e] -= qb * depth / s.EA;  // the wall's strain
     } else {
-      effective[e] = tension[e] + qb * depth;
+      results.values[effective][e] = tension[e] + qb * depth;
     }
   }
-  results.addColumn("effective tension", "N", std::move(effective));
 }
 
 }  // namespace pipelay

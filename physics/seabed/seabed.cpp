@@ -294,17 +294,19 @@ void Seabed::restoreState(const ModuleState& state) {
 
 void Seabed::addElementResults(const EvaluationContext& c, ElementResults& results) const {
   const int nodes = c.model.nodeCount();
-  std::vector<double> force(nodes, 0.0), tributary(nodes, 0.0);
-  for (int n = 0; n < nodes; ++n) force[n] = contactAt(c, n).normalForce;
+  // Per node, kept from call to call (a dynamic stage reports at every step).
+  force_.assign(nodes, 0.0);
+  tributary_.assign(nodes, 0.0);
+  for (int n = 0; n < nodes; ++n) force_[n] = contactAt(c, n).normalForce;
   for (int e : c.elements)
-    for (int node : c.model.elements[e].node) tributary[node] += 0.5 * c.model.elements[e].restLength;
-  std::vector<double> perMetre(c.model.elementCount());
+    for (int node : c.model.elements[e].node) tributary_[node] += 0.5 * c.model.elements[e].restLength;
+  std::vector<double>& perMetre =
+      results.values[results.addColumn("seabed reaction", "N/m", c.model.elementCount())];
   for (int e : c.elements) {
     const BeamElement& element = c.model.elements[e];
-    perMetre[e] = 0.5 * (force[element.node[0]] / tributary[element.node[0]] +
-                         force[element.node[1]] / tributary[element.node[1]]);
+    perMetre[e] = 0.5 * (force_[element.node[0]] / tributary_[element.node[0]] +
+                         force_[element.node[1]] / tributary_[element.node[1]]);
   }
-  results.addColumn("seabed reaction", "N/m", std::move(perMetre));
 }
 
 void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>& reactions,

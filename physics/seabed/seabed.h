@@ -109,6 +109,7 @@ class Seabed : public PhysicsModule {
   // Per node: whether the penalty is stiffer than the pipe's bending there (correctPrediction).
   std::vector<char> onItsSpring_;
   std::vector<Eigen::Vector3d> anchor_, axial_, lateral_;  // per node: friction history
+  mutable std::vector<double> force_, tributary_;          // addElementResults' scratch
 };
 
 }  // namespace pipelay

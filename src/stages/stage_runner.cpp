@@ -547,7 +547,8 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     const bool last = stopped || t >= stage.duration * (1 - 1e-12);
     // On every rank: the figures need the reactions (collective).
     const std::vector<Vector6d> reactions = problem_.reactions(configuration_, &step.previousForce);
-    const ElementResults results = problem_.elementResults(configuration_);
+    ElementResults& results = stepResults_;  // refilled at every step, without allocating
+    problem_.elementResults(configuration_, results);
     recordHistory(stage, reactions, results, writer.get());
     if (steps % stage.outputEvery == 0 || last) {
       reactions_ = reactions;

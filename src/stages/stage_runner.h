@@ -162,6 +162,7 @@ class StageRunner {
   std::vector<SummaryLine> stageLines_;
   std::optional<DynamicProgress> resume_;  // a dynamic stage to pick up in the middle
   std::vector<char> orphan_;               // per node: no active element touches it
+  ElementResults stepResults_;  // a dynamic stage's element results, refilled at every step
   std::map<std::string, Extremes> envelope_;
   std::string checkpointDirectory_;        // empty: no checkpoints
   std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first

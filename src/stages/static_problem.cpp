@@ -598,18 +598,25 @@ void StaticProblem::addSummary(const Configuration& configuration,
 }
 
 ElementResults StaticProblem::elementResults(const Configuration& configuration) const {
+  ElementResults results;
+  elementResults(configuration, results);
+  return results;
+}
+
+void StaticProblem::elementResults(const Configuration& configuration,
+                                   ElementResults& results) const {
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
-  ElementResults results;
   // Room for every module's columns (the beam's six and two more): grown from empty, the three
   // vectors took a dozen allocations per time step.
   constexpr size_t kColumns = 16;
   results.names.reserve(kColumns);
   results.units.reserve(kColumns);
   results.values.reserve(kColumns);
+  results.refill();
   for (const auto& module : modules_)
     if (active(*module)) module->addElementResults(context, results);
-  return results;
+  results.finish();
 }
 
 }  // namespace pipelay

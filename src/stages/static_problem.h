@@ -145,8 +145,10 @@ class StaticProblem : public NonlinearProblem {
   }
   // After elements were released (or their rest lengths changed): the element lists and the mass.
   void refreshElements();
-  // Every module's result columns at a configuration (full model, no partition).
+  // Every module's result columns at a configuration (full model, no partition); the second
+  // refills `results` (ElementResults::refill), keeping the storage of the columns it had.
   ElementResults elementResults(const Configuration& configuration) const;
+  void elementResults(const Configuration& configuration, ElementResults& results) const;
 
  private:
   // One of the parts an evaluation is gathered in (see the class comment): a range of owned rows,

@@ -6,12 +6,26 @@ namespace pipelay {
 
 namespace {
 
-// Both clocks at the program's start (static initialisation).
+// Both clocks at one instant: the tick count between two steady_clock readings, the tightest
+// bracket of three (a thread preempted between the readings would skew the calibration by the
+// time it lost).
 struct ClockPair {
-  std::uint64_t ticks = TickClock::now();
-  std::chrono::steady_clock::time_point time = std::chrono::steady_clock::now();
+  std::uint64_t ticks = 0;
+  std::chrono::steady_clock::time_point time;
+  ClockPair() {
+    std::chrono::steady_clock::duration best = std::chrono::hours(1);
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const auto before = std::chrono::steady_clock::now();
+      const std::uint64_t t = TickClock::now();
+      const auto after = std::chrono::steady_clock::now();
+      if (after - before >= best) continue;
+      best = after - before;
+      ticks = t;
+      time = before + (after - before) / 2;
+    }
+  }
 };
-const ClockPair kStart;
+const ClockPair kStart;  // at the program's start (static initialisation)
 
 }  // namespace
 
