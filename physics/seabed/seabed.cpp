@@ -189,6 +189,12 @@ void Seabed::refreshDirections(const EvaluationContext& c, int node) {
   lateral_[node] = n.cross(axial_[node]);
 }
 
+double Seabed::normalForceAt(const EvaluationContext& c, int node) const {
+  const Eigen::Vector3d& x = c.configuration.position[node];
+  const double gap = gapOf(surface_.planeUnder(x), x, radius_[node]);
+  return gap < 0 ? -penalty_ * gap : 0.0;  // nodeContact's normal force, without the friction
+}
+
 NodeContact Seabed::contactAt(const EvaluationContext& c, int node) const {
   return nodeContact(c.configuration.position[node], surface_, penalty_, radius_[node], mu_,
                      anchor_[node], axial_[node], lateral_[node]);
@@ -297,7 +303,7 @@ void Seabed::addElementResults(const EvaluationContext& c, ElementResults& resul
   // Per node, kept from call to call (a dynamic stage reports at every step).
   force_.assign(nodes, 0.0);
   tributary_.assign(nodes, 0.0);
-  for (int n = 0; n < nodes; ++n) force_[n] = contactAt(c, n).normalForce;
+  for (int n = 0; n < nodes; ++n) force_[n] = normalForceAt(c, n);
   for (int e : c.elements)
     for (int node : c.model.elements[e].node) tributary_[node] += 0.5 * c.model.elements[e].restLength;
   std::vector<double>& perMetre =
@@ -322,9 +328,9 @@ void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>&
     double total = 0;
     int touchdown = -1;  // the contact node nearest the top
     for (int n = line.firstNode; n <= top; ++n) {
-      const NodeContact contact = contactAt(c, n);
-      total += contact.normalForce;
-      if (contact.touching) touchdown = n;
+      const double force = normalForceAt(c, n);
+      total += force;
+      if (force > 0) touchdown = n;
     }
     if (touchdown < 0) continue;
     const std::string name = line.name + " ";

@@ -100,6 +100,8 @@ class Seabed : public PhysicsModule {
 
  private:
   NodeContact contactAt(const EvaluationContext& c, int node) const;
+  // Its normal force alone (> 0: touching), for the results and the figures.
+  double normalForceAt(const EvaluationContext& c, int node) const;
   void refreshDirections(const EvaluationContext& c, int node);
 
   SeabedSurface surface_;

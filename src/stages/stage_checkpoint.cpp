@@ -309,6 +309,8 @@ int StageRunner::restore(const Checkpoint& cp, const std::string& fromStage) {
   }
   findOrphans(false);
   envelope_.clear();
+  envelopeKeys_.clear();
+  envelopeSlots_.clear();
   const std::vector<std::string> envelopeLabels = split(text(cp, "envelope/labels"));
   const std::vector<std::string> envelopeUnits = split(text(cp, "envelope/units"));
   const std::vector<double>& lows = array(cp, "envelope/min", envelopeLabels.size());

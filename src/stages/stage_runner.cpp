@@ -379,21 +379,23 @@ void StageRunner::recordHistory(const StageSpec& stage, const std::vector<Vector
       names.push_back(name);
     }
     const char* axis[3] = {"ux_m", "uy_m", "uz_m"};
+    historyNodes_.clear();
     for (const NodeRef& ref : stage.history) {
       const std::vector<int>& set = nodes(ref);
-      for (int n : set)
+      for (int n : set) {
+        historyNodes_.push_back(n);
         for (int i = 0; i < 3; ++i)
           names.push_back(ref.set + (set.size() > 1 ? "_" + std::to_string(n) : "") + "_" + axis[i]);
+      }
     }
     writer->setHistoryColumns(names);
   }
-  std::vector<double> values;
-  values.reserve(figures.size() + 3 * stage.history.size());
+  std::vector<double>& values = historyValues_;  // kept from step to step
+  values.clear();
   for (const SummaryLine& f : figures) values.push_back(f.value);
-  for (const NodeRef& ref : stage.history)
-    for (int n : nodes(ref))
-      for (int i = 0; i < 3; ++i)
-        values.push_back(configuration_.position[n][i] - model_.referencePosition[n][i]);
+  for (int n : historyNodes_)
+    for (int i = 0; i < 3; ++i)
+      values.push_back(configuration_.position[n][i] - model_.referencePosition[n][i]);
   writer->recordHistory(configuration_.time, values);
 }
 
@@ -671,14 +673,34 @@ bool StageRunner::stopConditionMet(const StageSpec& stage) const {
 
 void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures,
                                  const ElementResults& results) {
-  auto add = [&](const std::string& label, double min, double max, const std::string& unit) {
-    auto [it, fresh] = envelope_.try_emplace(label, Extremes{min, max, unit});
-    if (!fresh) {
-      it->second.min = std::min(it->second.min, min);
-      it->second.max = std::max(it->second.max, max);
-    }
+  // The entries of these columns and figures, found by name only when the names change (a line's
+  // seabed figures appear when it first touches down): at every time step, no string look-ups.
+  const size_t count = results.names.size() + figures.size();
+  const auto name = [&](size_t i) -> const std::string& {
+    return i < results.names.size() ? results.names[i] : figures[i - results.names.size()].label;
   };
-  // Each column's extremes over the elements first: one look-up per column and step.
+  bool same = envelopeKeys_.size() == count;
+  for (size_t i = 0; same && i < count; ++i) same = envelopeKeys_[i] == name(i);
+  if (!same) {
+    envelopeKeys_.clear();
+    for (size_t i = 0; i < count; ++i) envelopeKeys_.push_back(name(i));
+    envelopeSlots_.assign(count, nullptr);
+    for (size_t i = 0; i < count; ++i) {
+      const auto it = envelope_.find(envelopeKeys_[i]);
+      if (it != envelope_.end()) envelopeSlots_[i] = &it->second;
+    }
+  }
+  auto add = [&](size_t i, double min, double max, const std::string& unit) {
+    Extremes*& slot = envelopeSlots_[i];
+    if (!slot) {
+      const auto [it, fresh] = envelope_.try_emplace(envelopeKeys_[i], Extremes{min, max, unit});
+      slot = &it->second;
+      if (fresh) return;
+    }
+    slot->min = std::min(slot->min, min);
+    slot->max = std::max(slot->max, max);
+  };
+  // Each column's extremes over the elements first.
   for (size_t c = 0; c < results.names.size(); ++c) {
     double min = std::numeric_limits<double>::infinity(), max = -min;
     for (int e = 0; e < model_.elementCount(); ++e) {
@@ -686,10 +708,11 @@ void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures,
       min = std::min(min, results.values[c][e]);
       max = std::max(max, results.values[c][e]);
     }
-    if (min <= max) add(results.names[c], min, max, results.units[c]);
+    if (min <= max) add(c, min, max, results.units[c]);
   }
-  for (const SummaryLine& f : figures)
-    if (f.label.find(" node") == std::string::npos) add(f.label, f.value, f.value, f.unit);
+  for (size_t f = 0; f < figures.size(); ++f)
+    if (figures[f].label.find(" node") == std::string::npos)
+      add(results.names.size() + f, figures[f].value, figures[f].value, figures[f].unit);
 }
 
 std::vector<SummaryLine> StageRunner::run(const RunOptions& options) {

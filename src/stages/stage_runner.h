@@ -164,6 +164,10 @@ class StageRunner {
   std::vector<char> orphan_;               // per node: no active element touches it
   ElementResults stepResults_;  // a dynamic stage's element results, refilled at every step
   std::map<std::string, Extremes> envelope_;
+  // updateEnvelope's entries of the last step's columns and figures (keys: their names, in order;
+  // a slot null until the entry exists). Cleared with envelope_.
+  std::vector<std::string> envelopeKeys_;
+  std::vector<Extremes*> envelopeSlots_;
   std::string checkpointDirectory_;        // empty: no checkpoints
   std::vector<std::string> stageCheckpoints_;  // the current stage's, oldest first
   int checkpointsWritten_ = 0;        // by the root, so far
@@ -173,6 +177,8 @@ class StageRunner {
   // after what its jobs write: destroyed first, it waits for them.
   BackgroundWriter checkpointWriter_;
   std::vector<std::string> historyLabels_;  // the current stage's history figures, in column order
+  std::vector<int> historyNodes_;           // and its history nodes, in column order
+  std::vector<double> historyValues_;       // a row's values (recordHistory's scratch)
 };
 
 }  // namespace pipelay
