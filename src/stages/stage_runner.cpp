@@ -548,7 +548,7 @@ void StageRunner::runDynamic(const StageSpec& stage, int index, const RunOptions
     stopped = stage.stopWhen && stopConditionMet(stage);
     const bool last = stopped || t >= stage.duration * (1 - 1e-12);
     // On every rank: the figures need the reactions (collective).
-    const std::vector<Vector6d> reactions = problem_.reactions(configuration_, &step.previousForce);
+    const std::vector<Vector6d>& reactions = problem_.reactions(configuration_, &step.previousForce);
     ElementResults& results = stepResults_;  // refilled at every step, without allocating
     problem_.elementResults(configuration_, results);
     recordHistory(stage, reactions, results, writer.get());

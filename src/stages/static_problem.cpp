@@ -524,9 +524,12 @@ std::vector<double> StaticProblem::endForce(const std::vector<double>& solution,
   return force(end);
 }
 
-std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuration,
-                                               const std::vector<double>* force) {
-  std::vector<double> residual = force ? *force : this->force(configuration);
+const std::vector<Vector6d>& StaticProblem::reactions(const Configuration& configuration,
+                                                      const std::vector<double>* force) {
+  // Into buffers kept from call to call (a dynamic stage asks at every step).
+  std::vector<double>& residual = reactionResidual_;
+  if (force) residual = *force;
+  else residual = this->force(configuration);
   if (timeStep_) {  // what the support holds includes the inertia of its node
     addMassTimes(configuration.acceleration, 1.0, 0.0, residual.data(), nullptr);
     for (int r = 0; r < map_.graph.ownedCount(); ++r) {
@@ -536,17 +539,21 @@ std::vector<Vector6d> StaticProblem::reactions(const Configuration& configuratio
       Eigen::Map<Eigen::Vector3d>(residual.data() + 6 * r) += *added * configuration.acceleration[n].head<3>();
     }
   }
-  std::vector<double> owned(residual.size(), 0.0);
+  std::vector<double>& owned = reactionOwned_;
+  owned.assign(residual.size(), 0.0);
   for (const NodalConstraint& c : constraints_) {
     const int r = map_.ownedIndex[c.node];
     if (r < 0) continue;
     for (int i = 0; i < 6; ++i)
       if (c.prescribed[i]) owned[6 * r + i] = residual[6 * r + i];
   }
-  const std::vector<double> all = allGather(owned);
-  std::vector<Vector6d> out(model_.nodeCount());
-  for (int n = 0; n < model_.nodeCount(); ++n) out[n] = Eigen::Map<const Vector6d>(all.data() + 6 * n);
-  return out;
+  std::vector<double> gathered;
+  if (mpiRunning()) gathered = allGather(owned);
+  const std::vector<double>& all = mpiRunning() ? gathered : owned;  // one rank owns every node
+  reactions_.resize(model_.nodeCount());
+  for (int n = 0; n < model_.nodeCount(); ++n)
+    reactions_[n] = Eigen::Map<const Vector6d>(all.data() + 6 * n);
+  return reactions_;
 }
 
 std::string StaticProblem::missedPrescribed(const std::vector<double>& increment) const {

@@ -129,10 +129,10 @@ class StaticProblem : public NonlinearProblem {
   Configuration applyIncrement(const std::vector<double>& increment) const;
   void applyIncrement(const std::vector<double>& increment, Configuration& into) const;
   // Support reactions (force, moment) per global node at a configuration: the residual of the
-  // equations of the prescribed DOF, zero elsewhere. Collective.
+  // equations of the prescribed DOF, zero elsewhere. Collective. Valid until the next call.
   // `force`: F at that configuration when the caller has it (owned rows).
-  std::vector<Vector6d> reactions(const Configuration& configuration,
-                                  const std::vector<double>* force = nullptr);
+  const std::vector<Vector6d>& reactions(const Configuration& configuration,
+                                         const std::vector<double>* force = nullptr);
   // Lets every module's history move on to an accepted configuration.
   void commit(const Configuration& configuration);
   // Every module's summary figures at a configuration.
@@ -210,6 +210,8 @@ class StaticProblem : public NonlinearProblem {
   std::unique_ptr<WorkerRanges> ranges_;  // the modules' loops on it (beginStep)
   std::vector<std::unique_ptr<Part>> parts_;  // one, or two with a worker
   std::vector<Timers::Entry*> moduleTime_;    // per module: "module <name>"
+  std::vector<double> reactionResidual_, reactionOwned_;  // reactions()' buffers
+  std::vector<Vector6d> reactions_;                       // and its result
 
   Configuration start_, trial_;
   double moduleLoadFactor_ = 1.0;
