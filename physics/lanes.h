@@ -80,17 +80,22 @@ inline double largestMagnitude(const Lanes& a) {
   return r;
 }
 
-// out[l][k] = in[k][l] for k < n and l < count: a kernel's results, lane by lane, into each
-// element's own storage. With AVX-512 eight values at a time by an 8x8 transpose in registers
-// (24 shuffles per 64 values, where the compiler's strided gathers took 56 and made this half the
-// cost of a Morison element's evaluation).
-inline void unpackLanes(const Lanes* in, int n, int count, double* const* out) {
+// out[l][k] = in[k][l] for k < n and l < count, or out[l][k] += in[k][l] where add[l]: a kernel's
+// results, lane by lane, into each element's own storage. With AVX-512 eight values at a time by
+// an 8x8 transpose in registers (24 shuffles per 64 values, where the compiler's strided gathers
+// took 56 and made this half the cost of a Morison element's evaluation).
+inline void transposeLanes(const Lanes* in, int n, int count, double* const* out, const bool* add) {
   int k = 0;
 #ifdef __AVX512F__
   const __m512i pairsLow = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
   const __m512i pairsHigh = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   const __m512i halvesLow = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
   const __m512i halvesHigh = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  const auto store = [&](int l, __m512d v) {
+    if (l >= count) return;
+    double* to = out[l] + k;
+    _mm512_storeu_pd(to, add[l] ? _mm512_add_pd(_mm512_loadu_pd(to), v) : v);
+  };
   for (; k + 8 <= n; k += 8) {
     __m512d r[8];
     for (int i = 0; i < 8; ++i) r[i] = _mm512_loadu_pd(in[k + i].data());
@@ -110,15 +115,18 @@ inline void unpackLanes(const Lanes* in, int n, int count, double* const* out) {
     }
     const int lane[4][2] = {{0, 4}, {2, 6}, {1, 5}, {3, 7}};
     for (int j = 0; j < 4; ++j) {
-      if (lane[j][0] < count)
-        _mm512_storeu_pd(out[lane[j][0]] + k, _mm512_permutex2var_pd(u[j], halvesLow, u[4 + j]));
-      if (lane[j][1] < count)
-        _mm512_storeu_pd(out[lane[j][1]] + k, _mm512_permutex2var_pd(u[j], halvesHigh, u[4 + j]));
+      store(lane[j][0], _mm512_permutex2var_pd(u[j], halvesLow, u[4 + j]));
+      store(lane[j][1], _mm512_permutex2var_pd(u[j], halvesHigh, u[4 + j]));
     }
   }
 #endif
   for (; k < n; ++k)
-    for (int l = 0; l < count; ++l) out[l][k] = in[k][l];
+    for (int l = 0; l < count; ++l) out[l][k] = add[l] ? out[l][k] + in[k][l] : in[k][l];
+}
+
+inline void unpackLanes(const Lanes* in, int n, int count, double* const* out) {
+  const bool add[Lanes::kCount] = {};
+  transposeLanes(in, n, count, out, add);
 }
 
 }  // namespace pipelay

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "environment.h"
+#include "lanes.h"
 #include "model/configuration.h"
 #include "model/model.h"
 
@@ -23,6 +24,10 @@ using Vector12d = Eigen::Matrix<double, 12, 1>;
 // six contiguous values at a time.
 using Matrix12d = Eigen::Matrix<double, 12, 12, Eigen::RowMajor>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+// Eight of them, one per lane (lanes.h): what the kernels that evaluate eight elements at once
+// hand to ContributionSink::addPairs.
+using Vector12Lanes = Eigen::Matrix<Lanes, 12, 1>;
+using Matrix12Lanes = Eigen::Matrix<Lanes, 12, 12, Eigen::RowMajor>;
 
 // Where modules put their contributions: the global residual and tangent (assembly.h implements it).
 class ContributionSink {
@@ -30,6 +35,22 @@ class ContributionSink {
   virtual ~ContributionSink() = default;
   // A two-node contribution ordered [u_a, w_a, u_b, w_b]; tangent may be null (residual only).
   virtual void addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) = 0;
+  // count (up to Lanes::kCount) of them at once, as the kernels that evaluate eight elements at a
+  // time leave them (lanes.h): contribution l in lane l of residual[0..11] and, unless null, of
+  // tangent[0..143] (row-major). By default each is unpacked and added by addPair.
+  virtual void addPairs(int count, const int* nodeA, const int* nodeB, const Lanes* residual,
+                        const Lanes* tangent) {
+    Vector12d r[Lanes::kCount];
+    Matrix12d t[Lanes::kCount];
+    double* to[Lanes::kCount];
+    for (int l = 0; l < count; ++l) to[l] = r[l].data();
+    unpackLanes(residual, 12, count, to);
+    if (tangent) {
+      for (int l = 0; l < count; ++l) to[l] = t[l].data();
+      unpackLanes(tangent, 144, count, to);
+    }
+    for (int l = 0; l < count; ++l) addPair(nodeA[l], nodeB[l], r[l], tangent ? &t[l] : nullptr);
+  }
   // A one-node contribution ordered [u, w].
   virtual void addNode(int node, const Vector6d& residual, const Matrix6d* tangent) = 0;
   // True when the caller wants tangents: modules may skip their computation otherwise.

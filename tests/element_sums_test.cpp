@@ -1,8 +1,10 @@
 // ElementSums: contributions summed per element and added once give what adding each of them to
-// the assembler gives (to round-off), the force scale included; pairs out of order, skipped or of
-// no element of the chunk still land in their rows.
+// the assembler gives (to round-off), the force scale included, one at a time or eight at once
+// from lanes (addPairs); pairs out of order, skipped or of no element of the chunk still land in
+// their rows.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -17,6 +19,19 @@ struct Contribution {
   Vector12d residual;
   Matrix12d tangent;
 };
+
+// Up to eight contributions of the model's elements added at once, packed into lanes.
+void addPacked(ContributionSink& sink, const Model& model, const Contribution* c, int count) {
+  Lanes residual[12], tangent[144];
+  int a[Lanes::kCount], b[Lanes::kCount];
+  for (int l = 0; l < count; ++l) {
+    a[l] = model.elements[c[l].element].node[0];
+    b[l] = model.elements[c[l].element].node[1];
+    for (int k = 0; k < 12; ++k) residual[k].set(l, c[l].residual[k]);
+    for (int k = 0; k < 144; ++k) tangent[k].set(l, c[l].tangent.data()[k]);
+  }
+  sink.addPairs(count, a, b, residual, tangent);
+}
 
 struct Outputs {
   std::vector<double> residual, jacobian, forceSquared;
@@ -57,7 +72,7 @@ TEST(ElementSums, AddLikeTheAssemblerWhateverTheOrderOfThePairs) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   // Three "modules", each one random contribution per element; the second skips every fifth
-  // element and the third adds its pairs in reverse order.
+  // element, the third adds its pairs in reverse order, and the first adds them eight at a time.
   std::vector<std::vector<Contribution>> modules(3);
   for (int m = 0; m < 3; ++m)
     for (int e = 0; e < elements; ++e) {
@@ -85,12 +100,20 @@ TEST(ElementSums, AddLikeTheAssemblerWhateverTheOrderOfThePairs) {
   for (int first = 0; first < elements; first += ElementSums::kCapacity) {
     const int count = std::min(ElementSums::kCapacity, elements - first);
     sums.begin(model, all.data() + first, count);
-    for (const auto& module : modules) {
+    for (size_t m = 0; m < modules.size(); ++m) {
       sums.nextModule();
-      for (const Contribution& c : module)
-        if (c.element >= first && c.element < first + count)
-          sums.addPair(model.elements[c.element].node[0], model.elements[c.element].node[1],
-                       c.residual, &c.tangent);
+      std::vector<Contribution> chunk;
+      for (const Contribution& c : modules[m])
+        if (c.element >= first && c.element < first + count) chunk.push_back(c);
+      if (m == 0) {
+        for (size_t i = 0; i < chunk.size(); i += Lanes::kCount)
+          addPacked(sums, model, chunk.data() + i,
+                    static_cast<int>(std::min<size_t>(Lanes::kCount, chunk.size() - i)));
+        continue;
+      }
+      for (const Contribution& c : chunk)
+        sums.addPair(model.elements[c.element].node[0], model.elements[c.element].node[1],
+                     c.residual, &c.tangent);
     }
     sums.flush();
   }
@@ -123,6 +146,25 @@ TEST(ElementSums, PassAPairOfNoElementOfTheChunkStraightThrough) {
   EXPECT_EQ(direct.residual, summed.residual);
   EXPECT_EQ(direct.jacobian, summed.jacobian);
   EXPECT_EQ(one.forceSquared(3), two.forceSquared(3));
+  // From lanes, beside a pair of the chunk: the same.
+  Outputs packed = outputs(map);
+  Assembler three(map, 0, map.graph.ownedCount());
+  three.start(packed.residual.data(), packed.jacobian.data(), nullptr);
+  ElementSums lanes(three);
+  lanes.begin(model, chunk, 2);
+  lanes.nextModule();
+  const Contribution pairs[2] = {{0, r, K}, {3, r, K}};  // element 0 (of the chunk), element 3
+  addPacked(lanes, model, pairs, 2);
+  lanes.flush();
+  three.finish();
+  Outputs expected = outputs(map);
+  Assembler four(map, 0, map.graph.ownedCount());
+  four.start(expected.residual.data(), expected.jacobian.data(), nullptr);
+  four.addPair(0, 1, r, &K);
+  four.addPair(3, 4, r, &K);
+  four.finish();
+  EXPECT_EQ(expected.residual, packed.residual);
+  EXPECT_EQ(expected.jacobian, packed.jacobian);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
   ElementNodes nodes[kElementLanes];
   double restLength[kElementLanes];
   BeamStiffness stiffness[kElementLanes];
-  CorotationalResponse response[kElementLanes];
+  int nodeA[kElementLanes], nodeB[kElementLanes];
   const int count = static_cast<int>(c.elements.size());
   for (int first = 0; first < count; first += kElementLanes) {
     const int batch = std::min(kElementLanes, count - first);
@@ -65,30 +65,40 @@ void CorotationalBeam::addContributions(const EvaluationContext& c, Contribution
       nodes[i] = nodesOf(c, element);
       restLength[i] = element.restLength;
       stiffness[i] = stiffnessOf(c, element);
+      nodeA[i] = element.node[0];
+      nodeB[i] = element.node[1];
     }
-    evaluateCorotationalElements(batch, nodes, restLength, stiffness, wantTangent || a1 > 0,
-                                 response);
-    for (int i = 0; i < batch; ++i) addElement(c, c.elements[first + i], response[i], sink);
+    if (a1 > 0) {  // Rayleigh damping: element by element
+      CorotationalResponse response[kElementLanes];
+      evaluateCorotationalElements(batch, nodes, restLength, stiffness, true, response);
+      for (int i = 0; i < batch; ++i) addDamped(c, c.elements[first + i], response[i], sink);
+    } else {
+      CorotationalResponseOf<Lanes> response;
+      evaluateCorotationalElements(batch, nodes, restLength, stiffness, wantTangent, response);
+      sink.addPairs(batch, nodeA, nodeB, response.force.data(),
+                    wantTangent ? response.tangent.data() : nullptr);
+    }
+    for (int i = 0; i < batch; ++i) addRoundOff(c, c.elements[first + i], sink);
   }
 }
 
-void CorotationalBeam::addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
-                                  ContributionSink& sink) const {
+void CorotationalBeam::addDamped(const EvaluationContext& c, int e, const CorotationalResponse& r,
+                                 ContributionSink& sink) const {
   const double a1 = c.stiffnessDamping;
-  const bool wantTangent = sink.wantsTangent();
   const BeamElement& element = c.model.elements[e];
   const int a = element.node[0], b = element.node[1];
-  if (a1 > 0) {
-    const Matrix12d damping = a1 * r.tangent *
-        deformationProjector(c.configuration.position[a], c.configuration.position[b]);
-    Vector12d v;
-    v << c.configuration.velocity[a], c.configuration.velocity[b];
-    const Vector12d force = r.force + damping * v;
-    const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
-    sink.addPair(a, b, force, wantTangent ? &tangent : nullptr);
-  } else {
-    sink.addPair(a, b, r.force, wantTangent ? &r.tangent : nullptr);
-  }
+  const Matrix12d damping = a1 * r.tangent *
+      deformationProjector(c.configuration.position[a], c.configuration.position[b]);
+  Vector12d v;
+  v << c.configuration.velocity[a], c.configuration.velocity[b];
+  const Vector12d force = r.force + damping * v;
+  const Matrix12d tangent = r.tangent + c.velocityFactor * damping;
+  sink.addPair(a, b, force, sink.wantsTangent() ? &tangent : nullptr);
+}
+
+void CorotationalBeam::addRoundOff(const EvaluationContext& c, int e, ContributionSink& sink) const {
+  const BeamElement& element = c.model.elements[e];
+  const int a = element.node[0], b = element.node[1];
   // The element resolves its nodes' positions only to 1e-16 of the coordinates: a stiff element
   // far from the origin cannot balance forces below its stiffness times that (10 ulps for
   // safety). The stiffer of axial EA/L0 and transverse 12 EI/L0^3, which is the larger for

@@ -49,9 +49,11 @@ class CorotationalBeam : public PhysicsModule {
     CorotationalSection section;
   };
   mutable std::vector<LastSection> lastSections_;
-  // Element e's evaluated response r, with Rayleigh damping when asked, into the sink.
-  void addElement(const EvaluationContext& c, int e, const CorotationalResponse& r,
-                  ContributionSink& sink) const;
+  // Element e's evaluated response r with Rayleigh damping into the sink.
+  void addDamped(const EvaluationContext& c, int e, const CorotationalResponse& r,
+                 ContributionSink& sink) const;
+  // The force element e resolves at its nodes (round-off) into the sink.
+  void addRoundOff(const EvaluationContext& c, int e, ContributionSink& sink) const;
 };
 
 }  // namespace pipelay

@@ -54,8 +54,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "lanes.h"
-
 namespace pipelay {
 
 namespace {
@@ -708,10 +706,16 @@ CorotationalResponse evaluateCorotationalElement(const ElementNodes& nodes, doub
 
 void evaluateCorotationalElements(int count, const ElementNodes* nodes, const double* restLength,
                                   const BeamStiffness* stiffness, bool wantTangent,
-                                  CorotationalResponse* out) {
+                                  CorotationalResponseOf<Lanes>& out) {
   const PackedElements in(count, nodes, restLength, stiffness);
+  Kernel<Lanes>::evaluate(in.nodes, in.restLength, in.stiffness, wantTangent, out);
+}
+
+void evaluateCorotationalElements(int count, const ElementNodes* nodes, const double* restLength,
+                                  const BeamStiffness* stiffness, bool wantTangent,
+                                  CorotationalResponse* out) {
   CorotationalResponseOf<Lanes> r;
-  Kernel<Lanes>::evaluate(in.nodes, in.restLength, in.stiffness, wantTangent, r);
+  evaluateCorotationalElements(count, nodes, restLength, stiffness, wantTangent, r);
   unpackSection(r, count, out);
   using Out = CorotationalResponse;
   unpack(r.force, count, out, [](Out& o) -> auto& { return o.force; });

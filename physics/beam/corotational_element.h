@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "lanes.h"
+
 namespace pipelay {
 
 using Vector7d = Eigen::Matrix<double, 7, 1>;
@@ -59,6 +61,11 @@ constexpr int kElementLanes = 8;
 void evaluateCorotationalElements(int count, const ElementNodes* nodes, const double* restLength,
                                   const BeamStiffness* stiffness, bool wantTangent,
                                   CorotationalResponse* out);
+// The same left in lanes, element i in lane i of out (lanes from count on: the first element's):
+// what the beam module hands to ContributionSink::addPairs without unpacking it.
+void evaluateCorotationalElements(int count, const ElementNodes* nodes, const double* restLength,
+                                  const BeamStiffness* stiffness, bool wantTangent,
+                                  CorotationalResponseOf<Lanes>& out);
 
 // The local state alone, without the nodal forces (which cost as much again): for results and
 // checks. The same values, bit for bit, as evaluateCorotationalElement's; the same domain.

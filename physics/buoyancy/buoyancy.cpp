@@ -207,7 +207,7 @@ Vector12d elementBuoyancy(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
 }
 
 void elementBuoyancies(int count, const BuoyancyElement* elements, const BuoyancyOptions& options,
-                       Vector12d* force, Matrix12d* dF) {
+                       Vector12Lanes& force, Matrix12Lanes* dF) {
   if (count < 1 || count > kBuoyancyLanes)
     throw std::invalid_argument("elementBuoyancies: 1 to 8 elements");
   static_assert(Lanes::kCount == kBuoyancyLanes);
@@ -247,9 +247,15 @@ void elementBuoyancies(int count, const BuoyancyElement* elements, const Buoyanc
   }
   // With every rest length positive, the effective-tension model loads the rest length.
   const bool lqIsLength = !options.effectiveTension;
-  Eight::Matrix12 T;
-  const Eight::Vector12 F = dF ? Eight::buoyancy<true>(x, options, lqIsLength, &T)
-                               : Eight::buoyancy<false>(x, options, lqIsLength, nullptr);
+  force = dF ? Eight::buoyancy<true>(x, options, lqIsLength, dF)
+             : Eight::buoyancy<false>(x, options, lqIsLength, nullptr);
+}
+
+void elementBuoyancies(int count, const BuoyancyElement* elements, const BuoyancyOptions& options,
+                       Vector12d* force, Matrix12d* dF) {
+  Vector12Lanes F;
+  Matrix12Lanes T;
+  elementBuoyancies(count, elements, options, F, dF ? &T : nullptr);
   double* to[Lanes::kCount];
   for (int l = 0; l < count; ++l) to[l] = force[l].data();
   unpackLanes(F.data(), 12, count, to);
@@ -277,8 +283,9 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
   double qb = 0;
   // kBuoyancyLanes elements at a time, in their order (buoyancy.h).
   BuoyancyElement batch[kBuoyancyLanes];
-  Vector12d residual[kBuoyancyLanes];
-  Matrix12d K[kBuoyancyLanes];
+  int nodeA[kBuoyancyLanes], nodeB[kBuoyancyLanes];
+  Vector12Lanes residual;
+  Matrix12Lanes K;
   const int count = static_cast<int>(c.elements.size());
   for (int first = 0; first < count; first += kBuoyancyLanes) {
     const int size = std::min(kBuoyancyLanes, count - first);
@@ -292,6 +299,8 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
              (s.outerArea() * env.waterDensity - s.innerArea() * s.contentsDensity);
       }
       const int a = element.node[0], b = element.node[1];
+      nodeA[i] = a;
+      nodeB[i] = b;
       BuoyancyElement& x = batch[i];
       x.x1 = c.configuration.position[a];
       x.x2 = c.configuration.position[b];
@@ -308,11 +317,8 @@ void Buoyancy::addContributions(const EvaluationContext& c, ContributionSink& si
       x.lastIsEnd = lineEnd_[b] != 0;
       x.restLength = element.restLength;
     }
-    elementBuoyancies(size, batch, options_, residual, tangent ? K : nullptr);
-    for (int i = 0; i < size; ++i) {
-      const BeamElement& element = c.model.elements[c.elements[first + i]];
-      sink.addPair(element.node[0], element.node[1], residual[i], tangent ? &K[i] : nullptr);
-    }
+    elementBuoyancies(size, batch, options_, residual, tangent ? &K : nullptr);
+    sink.addPairs(size, nodeA, nodeB, residual.data(), tangent ? K.data() : nullptr);
   }
 }
 

@@ -70,6 +70,10 @@ struct BuoyancyElement {
 constexpr int kBuoyancyLanes = 8;
 void elementBuoyancies(int count, const BuoyancyElement* elements, const BuoyancyOptions& options,
                        Vector12d* force, Matrix12d* dF);
+// The same left in lanes, element i in lane i (what the buoyancy module hands to
+// ContributionSink::addPairs without unpacking it).
+void elementBuoyancies(int count, const BuoyancyElement* elements, const BuoyancyOptions& options,
+                       Vector12Lanes& force, Matrix12Lanes* dF);
 
 class Buoyancy : public PhysicsModule {
  public:

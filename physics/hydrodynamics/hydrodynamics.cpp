@@ -136,8 +136,9 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
   k.dragTangential = dragTangential_;
   // kMorisonLanes elements at a time, in their order (morison.h).
   MorisonElement batch[kMorisonLanes];
-  Vector12d residual[kMorisonLanes];
-  Matrix12d K[kMorisonLanes];
+  int nodeA[kMorisonLanes], nodeB[kMorisonLanes];
+  Vector12Lanes residual;
+  Matrix12Lanes K;
   const int count = static_cast<int>(c.elements.size());
   for (int first = 0; first < count; first += kMorisonLanes) {
     const int size = std::min(kMorisonLanes, count - first);
@@ -145,6 +146,8 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
       const int e = c.elements[first + i];
       const BeamElement& element = c.model.elements[e];
       const int a = element.node[0], b = element.node[1];
+      nodeA[i] = a;
+      nodeB[i] = b;
       MorisonElement& m = batch[i];
       m.x1 = c.configuration.position[a];
       m.x2 = c.configuration.position[b];
@@ -157,18 +160,15 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
       // The water surface over the element's middle: the wave's, or still water.
       m.surface = surfaceOverElement(c, e, 0.5 * (m.x1 + m.x2));
     }
-    elementMorisonResiduals(size, batch, c.velocityFactor, residual, tangent ? K : nullptr);
-    for (int i = 0; i < size; ++i) {
-      const BeamElement& element = c.model.elements[c.elements[first + i]];
-      const int a = element.node[0], b = element.node[1];
-      sink.addPair(a, b, residual[i], tangent ? &K[i] : nullptr);
-      if (addedMass_ > 0) {
+    elementMorisonResiduals(size, batch, c.velocityFactor, residual, tangent ? &K : nullptr);
+    sink.addPairs(size, nodeA, nodeB, residual.data(), tangent ? K.data() : nullptr);
+    if (addedMass_ > 0)
+      for (int i = 0; i < size; ++i) {
         const AddedMassBlocks M = elementAddedMassBlocks(batch[i].x1, batch[i].x2,
                                                          batch[i].coefficients, batch[i].surface);
-        sink.addNodeMass(a, M.node1);
-        sink.addNodeMass(b, M.node2);
+        sink.addNodeMass(nodeA[i], M.node1);
+        sink.addNodeMass(nodeB[i], M.node2);
       }
-    }
   }
 }
 

@@ -257,7 +257,7 @@ Vector12d elementMorisonResidual(const Eigen::Vector3d& x1, const Eigen::Vector3
 }
 
 void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
-                             Vector12d* residual, Matrix12d* K) {
+                             Vector12Lanes& residual, Matrix12Lanes* K) {
   if (count < 1 || count > kMorisonLanes)
     throw std::invalid_argument("elementMorisonResiduals: 1 to 8 elements");
   static_assert(Lanes::kCount == kMorisonLanes);
@@ -312,16 +312,19 @@ void elementMorisonResiduals(int count, const MorisonElement* elements, double v
     }
   }
   if (!anyWet) {
-    for (int l = 0; l < count; ++l) {
-      residual[l].setZero();
-      if (K) K[l].setZero();
-    }
+    residual.setZero();
+    if (K) K->setZero();
     return;
   }
-  Eight::Matrix12 T;
-  const Eight::Vector12 F =
-      K ? Eight::morison<true>(x1, x2, v1, v2, w1, w2, c, f, velocityFactor, &T, nullptr)
-        : Eight::morison<false>(x1, x2, v1, v2, w1, w2, c, f, 0.0, nullptr, nullptr);
+  residual = K ? Eight::morison<true>(x1, x2, v1, v2, w1, w2, c, f, velocityFactor, K, nullptr)
+               : Eight::morison<false>(x1, x2, v1, v2, w1, w2, c, f, 0.0, nullptr, nullptr);
+}
+
+void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
+                             Vector12d* residual, Matrix12d* K) {
+  Vector12Lanes F;
+  Matrix12Lanes T;
+  elementMorisonResiduals(count, elements, velocityFactor, F, K ? &T : nullptr);
   double* to[Lanes::kCount];
   for (int l = 0; l < count; ++l) to[l] = residual[l].data();
   unpackLanes(F.data(), 12, count, to);

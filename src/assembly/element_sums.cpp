@@ -54,6 +54,37 @@ ElementSums::Slot* ElementSums::slotOf(int nodeA, int nodeB) {
   }
 }
 
+void ElementSums::addPairs(int count, const int* nodeA, const int* nodeB, const Lanes* residual,
+                           const Lanes* tangent) {
+  Slot* slot[Lanes::kCount];
+  for (int l = 0; l < count; ++l) {
+    slot[l] = slotOf(nodeA[l], nodeB[l]);
+    // A pair of no element here (none of the modules adds such pairs): one at a time.
+    if (!slot[l]) return ContributionSink::addPairs(count, nodeA, nodeB, residual, tangent);
+  }
+  Lanes squared[2] = {Lanes(0.0), Lanes(0.0)};  // of each node's rows, as addPair
+  for (int k = 0; k < 12; ++k) squared[k / 6] += residual[k] * residual[k];
+  double* to[Lanes::kCount];
+  bool add[Lanes::kCount];
+  for (int l = 0; l < count; ++l) {
+    Slot& s = *slot[l];
+    to[l] = s.residual.data();
+    add[l] = s.hasResidual;
+    for (int n = 0; n < 2; ++n)
+      s.squaredNorm[n] = s.hasResidual ? s.squaredNorm[n] + squared[n][l] : squared[n][l];
+    s.hasResidual = true;
+  }
+  transposeLanes(residual, 12, count, to, add);
+  if (!tangent || !wantsTangent_) return;
+  for (int l = 0; l < count; ++l) {
+    Slot& s = *slot[l];
+    to[l] = s.tangent.data();
+    add[l] = s.hasTangent;
+    s.hasTangent = true;
+  }
+  transposeLanes(tangent, 144, count, to, add);
+}
+
 void ElementSums::flush() {
   for (int i = 0; i < count_; ++i) {
     const Slot& s = slots_[i];

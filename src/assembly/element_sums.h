@@ -32,6 +32,9 @@ class ElementSums : public ContributionSink {
   void flush();
 
   void addPair(int nodeA, int nodeB, const Vector12d& residual, const Matrix12d* tangent) override;
+  // Straight from the lanes into the slots, without unpacking them first.
+  void addPairs(int count, const int* nodeA, const int* nodeB, const Lanes* residual,
+                const Lanes* tangent) override;
   void addNode(int node, const Vector6d& residual, const Matrix6d* tangent) override {
     assembler_.addNode(node, residual, tangent);
   }
