@@ -403,10 +403,15 @@ class TimedGroup : public NOX::Thyra::Group {
     const double theta = reusedNorm_ / lastStepNorm_;
     return theta < 1 ? reusedEpsilon_ / (1 - theta) : std::numeric_limits<double>::infinity();
   }
-  // Whatever moved x also makes the reused tangent's step at the old iterate stale.
+  // Whatever moved x also makes the reused tangent's step at the old iterate stale. The copy in
+  // place, as computeX and the assignment do (NOX's through Thyra cost ~1 us per solve's reset).
   void setX(const NOX::Abstract::Vector& y) override {
     reusedStepHere_ = takeReusedStep_ = false;
-    NOX::Thyra::Group::setX(y);
+    const auto* v = solver_detail::castTo<const NOX::Thyra::Vector>(&y);
+    if (v == nullptr || !right_weight_vec_.is_null()) return NOX::Thyra::Group::setX(y);
+    resetIsValidFlags();
+    normFKnown_ = false;
+    copyValues(*v, *x_vec_);
   }
   using NOX::Thyra::Group::setX;
   // Whether the step into the current iterate solved with a tangent evaluated for it.
@@ -421,7 +426,9 @@ class TimedGroup : public NOX::Thyra::Group {
       return NOX::Abstract::Group::Ok;
     }
     const auto start = Clock::now();
-    auto status = NOX::Thyra::Group::computeNewton(p);
+    const auto status = weight_vec_.is_null() && right_weight_vec_.is_null()
+                            ? newtonStep(p)
+                            : NOX::Thyra::Group::computeNewton(p);
     *seconds_ += secondsSince(start);
     // Also when the linear solve fell short: NOX may take the step all the same (it rescues bad
     // Newton solves), only not reuse its factors.
@@ -544,6 +551,41 @@ class TimedGroup : public NOX::Thyra::Group {
     const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
     return total > 1e-30 ? dxNorm / total : dxNorm;
   }
+  // NOX::Thyra::Group::computeNewton for a group without scaling vectors, without its layers (its
+  // parameter look-ups and Thyra's assignment and scaling of the result cost ~1 us per step): the
+  // factors of W (updateLOWS), J dx = F solved from zero, dx negated in place; the same solve
+  // criteria and the same record of the linear solve.
+  NOX::Abstract::Group::ReturnType newtonStep(Teuchos::ParameterList& p) {
+    updateLOWS();
+    const size_t n = ownedValues(static_cast<const NOX::Abstract::Vector&>(*newton_vec_)).size;
+    double* dx = ownedValues(*newton_vec_);
+    std::fill(dx, dx + n, 0.0);
+    ::Thyra::SolveCriteria<double> criteria;
+    criteria.requestedTol = p.get("Tolerance", 1.0e-6);
+    criteria.solveMeasureType = ::Thyra::SolveMeasureType(::Thyra::SOLVE_MEASURE_NORM_RESIDUAL,
+                                                          ::Thyra::SOLVE_MEASURE_NORM_INIT_RESIDUAL);
+    const ::Thyra::SolveStatus<double> status = ::Thyra::solve<double>(
+        *shared_jacobian_->getObject(), ::Thyra::NOTRANS, f_vec_->getThyraVector(),
+        newton_vec_->getThyraRCPVector().ptr(), Teuchos::constPtr(criteria));
+    if (!status.extraParameters.is_null()) {  // an iterative solver's count, as NOX keeps it
+      const int iterations = status.extraParameters->get("Iteration Count", 0);
+      Teuchos::ParameterList& output = p.sublist("Output");
+      output.set("Last Iteration Count", iterations);
+      output.set("Cumulative Iteration Count",
+                 output.get("Cumulative Iteration Count", 0) + iterations);
+      last_linear_solve_num_iters_ = iterations;
+    }
+    dx = ownedValues(*newton_vec_);
+    for (size_t i = 0; i < n; ++i) dx[i] = -dx[i];
+    last_linear_solve_achieved_tol_ = status.achievedTol;
+    last_linear_solve_status_ = status.solveStatus == ::Thyra::SOLVE_STATUS_CONVERGED
+                                    ? NOX::Abstract::Group::Ok
+                                : status.solveStatus == ::Thyra::SOLVE_STATUS_UNCONVERGED
+                                    ? NOX::Abstract::Group::NotConverged
+                                    : NOX::Abstract::Group::Failed;
+    return last_linear_solve_status_;
+  }
+
   // The reused tangent's step -J_f^{-1} F at the current iterate, its epsilon, and whether the
   // next iteration takes it. The factors are those of W's values (nothing wrote W since), so the
   // linear solver's own solve applies them.
