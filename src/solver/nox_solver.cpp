@@ -40,6 +40,8 @@
 #include <vector>
 
 #include <NOX.H>
+#include <NOX_Direction_Generic.H>
+#include <NOX_Direction_UserDefinedFactory.H>
 #include <NOX_Solver_Factory.H>
 #include <NOX_StatusTest_Combo.H>
 #include <NOX_StatusTest_FiniteValue.H>
@@ -636,6 +638,40 @@ class TimedGroup : public NOX::Thyra::Group {
 };
 
 // ---------------------------------------------------------------------------------------------
+// NOX's Newton direction with a constant forcing term and bad linear solves rescued (F, the
+// Jacobian, the Newton step), the step copied into the direction in place: NOX's copy through
+// Thyra cost ~1.4 us per J-lay time step.
+class InPlaceNewtonDirection : public NOX::Direction::Generic {
+ public:
+  explicit InPlaceNewtonDirection(const Teuchos::ParameterList& linearSolver)
+      : linearSolver_(linearSolver) {}
+  bool reset(const RCP<NOX::GlobalData>&, Teuchos::ParameterList&) override { return true; }
+  bool compute(NOX::Abstract::Vector& dir, NOX::Abstract::Group& soln,
+               const NOX::Solver::Generic&) override {
+    if (soln.computeF() != NOX::Abstract::Group::Ok)
+      throw std::runtime_error("NOX::Direction::Newton::compute - Unable to compute F");
+    if (soln.computeJacobian() != NOX::Abstract::Group::Ok)
+      throw std::runtime_error("NOX::Direction::Newton::compute - Unable to compute Jacobian");
+    soln.computeNewton(linearSolver_);  // a failed linear solve's step is taken all the same
+    const OwnedValues step = ownedValues(soln.getNewton());
+    std::copy(step.data, step.data + step.size,
+              ownedValues(solver_detail::castTo<NOX::Thyra::Vector>(dir)));
+    return true;
+  }
+
+ private:
+  Teuchos::ParameterList linearSolver_;  // the "Newton" sublist's "Linear Solver"
+};
+
+class InPlaceNewtonFactory : public NOX::Direction::UserDefinedFactory {
+ public:
+  RCP<NOX::Direction::Generic> buildDirection(const RCP<NOX::GlobalData>&,
+                                              Teuchos::ParameterList& direction) const override {
+    return rcp(new InPlaceNewtonDirection(direction.sublist("Newton").sublist("Linear Solver")));
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
 // Status tests.
 
 // The paper's epsilon = |x_k - x_{k-1}| / |d0 + x_k| (2-norms), d0 the displacement at the start
@@ -811,11 +847,10 @@ RCP<Teuchos::ParameterList> noxParameters(bool backtrack) {
     ls.sublist("Full Step").set("Full Step", 1.0);
   }
   auto& dir = p->sublist("Direction");
-  dir.set("Method", "Newton");
-  auto& newton = dir.sublist("Newton");
-  newton.set("Forcing Term Method", "Constant");
-  newton.set("Rescue Bad Newton Solve", true);
-  newton.sublist("Linear Solver").set("Tolerance", kLinearTolerance);
+  dir.set("Method", "User Defined");
+  dir.set("User Defined Direction Factory",
+          RCP<NOX::Direction::UserDefinedFactory>(new InPlaceNewtonFactory));
+  dir.sublist("Newton").sublist("Linear Solver").set("Tolerance", kLinearTolerance);
   p->sublist("Solver Options").set("Status Test Check Type", "Complete");
   auto& print = p->sublist("Printing");
   print.set("Output Information",
