@@ -57,6 +57,7 @@ inline Lanes operator*(const Lanes& a, double b) { return Lanes(a.v * b); }
 inline Lanes operator/(const Lanes& a, double b) { return Lanes(a.v / b); }
 
 inline Lanes::Mask operator<(const Lanes& a, const Lanes& b) { return a.v < b.v; }
+inline Lanes::Mask operator<=(const Lanes& a, const Lanes& b) { return a.v <= b.v; }
 
 // a where the mask is set, else b.
 inline Lanes select(const Lanes::Mask& m, const Lanes& a, const Lanes& b) {
@@ -69,15 +70,11 @@ inline Lanes sqrt(const Lanes& a) {
   return r;
 }
 inline Lanes abs(const Lanes& a) { return select(a < Lanes(0.0), -a, a); }
-// max over the lanes of |a|; NaN when a lane is NaN.
-inline double largestMagnitude(const Lanes& a) {
-  double r = 0;
-  for (int i = 0; i < Lanes::kCount; ++i) {
-    const double x = std::abs(a.v[i]);
-    r = (x > r || std::isnan(x)) ? x : r;
-    if (std::isnan(r)) return r;
-  }
-  return r;
+// Whether the mask holds in every lane.
+inline bool all(const Lanes::Mask& m) {
+  std::int64_t every = -1;
+  for (int i = 0; i < Lanes::kCount; ++i) every &= m[i];
+  return every != 0;
 }
 
 // out[l][k] = in[k][l] for k < n and l < count, or out[l][k] += in[k][l] where add[l]: a kernel's

@@ -92,18 +92,22 @@ inline Lanes asinWide(const Lanes& v) {
   return r;
 }
 
-// The largest |x| of an array, NaN when any entry is NaN.
-inline double largestOf(const Eigen::Array<double, 6, 1>& x) {
-  return x.abs().maxCoeff<Eigen::PropagateNaN>();
+// Where the half twice-sines x lie: any |x| >= 1 or NaN (past 90 degrees: unusable), or all
+// |x| <= 1/8 (the arcsine series holds for all of them).
+struct SineRange {
+  bool unusable, series;
+};
+inline SineRange rangeOf(const Eigen::Array<double, 6, 1>& x) {
+  const double largest = x.abs().maxCoeff<Eigen::PropagateNaN>();
+  return {!(largest < 1.0), largest <= 0.125};
 }
-inline double largestOf(const Eigen::Array<Lanes, 6, 1>& x) {
-  double r = 0;
-  for (int k = 0; k < 6; ++k) {
-    const double m = largestMagnitude(x[k]);
-    if (std::isnan(m)) return m;
-    r = std::max(r, m);
+inline SineRange rangeOf(const Eigen::Array<Lanes, 6, 1>& x) {
+  Lanes::Mask usable = abs(x[0]) < Lanes(1.0), series = abs(x[0]) <= Lanes(0.125);
+  for (int k = 1; k < 6; ++k) {
+    usable &= abs(x[k]) < Lanes(1.0);  // false for NaN
+    series &= abs(x[k]) <= Lanes(0.125);
   }
-  return r;
+  return {!all(usable), all(series)};
 }
 
 // a where test < 0, else b.
@@ -313,11 +317,11 @@ struct Kernel {
   template <Use use>
   static LocalRotations localRotations(const Array6& twiceSine) {
     const Array6 x = 0.5 * twiceSine;
-    const double largest = largestOf(x);
-    if (!(largest < 1.0))
+    const SineRange range = rangeOf(x);
+    if (range.unusable)
       throw std::domain_error("corotational element: local rotation beyond 90 degrees");
     LocalRotations r;
-    r.value = largest <= 0.125 ? asinSeries(x) : x.unaryExpr([](const S& v) { return asinWide(v); });
+    r.value = range.series ? asinSeries(x) : x.unaryExpr([](const S& v) { return asinWide(v); });
     if constexpr (use == Use::forces) {
       const Array6 c2 = 1.0 - x * x, d = c2.sqrt().inverse();
       r.first = 0.5 * d;
