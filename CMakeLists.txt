@@ -51,7 +51,10 @@ foreach(level 4 3)
 endforeach()
 
 # Project code is warning-clean; third-party headers are SYSTEM so their warnings stay out.
-set(PIPELAY_WARNINGS -Wall -Wextra)
+# -Wno-psabi: without AVX-512 (an x86-64-v3 build for valgrind) GCC notes at every use of the
+# 64-byte Lanes (physics/lanes.h) that such a vector is passed differently than with AVX-512; the
+# whole program is built with one set of flags, so no call between differently built code does.
+set(PIPELAY_WARNINGS -Wall -Wextra -Wno-psabi)
 
 # Everything except the solver layer: model, assembly, physics, scene input, output. No Trilinos here,
 # so these translation units compile in about a second each.

@@ -24,7 +24,7 @@
 # and 19 (the paper's A-D: on the seabed, just above it, ~10 m above it, near the surface).
 #
 # What pipelay gives (2-core EPYC sandbox, Release): 1800 steps, 1.6 Newton iterations per step,
-# 1.07 of them with a new tangent (full Newton: 2.2; paper: 2-3), 0.23 s for the whole run (paper:
+# 1.07 of them with a new tangent (full Newton: 2.2; paper: 2-3), 0.19 s for the whole run (paper:
 # about 18 s); top tension 47.8-72.8 kN about the static 59.9 kN; touchdown between nodes 6 and 7
 # (x = -119.2 / -109.2 m); node A (3) stays on the seabed and slides sideways by steps of
 # millimetres (stick-slip), node D (19) heaves 51-54 m above its start. With the waves at 250 deg
