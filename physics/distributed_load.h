@@ -13,5 +13,9 @@ namespace pipelay {
 // Adds -F_ext (the residual's sign) of load q on element e, and its tangent when the sink wants it.
 void addUniformLineLoad(const EvaluationContext& context, int element, const Eigen::Vector3d& q,
                         ContributionSink& sink);
+// The same for count (1 to Lanes::kCount) elements at once, load q[i] on elements[i], one per lane
+// (lanes.h) into ContributionSink::addPairs.
+void addUniformLineLoads(const EvaluationContext& context, const int* elements, int count,
+                         const Eigen::Vector3d* q, ContributionSink& sink);
 
 }  // namespace pipelay

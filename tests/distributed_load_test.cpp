@@ -78,5 +78,43 @@ TEST(UniformLineLoad, TangentMatchesCentralDifference) {
   }
 }
 
+// Collects each pair by element, in the order they come.
+struct PairsSink : PairSink {
+  std::vector<std::pair<int, int>> nodes;
+  std::vector<Vector12d> residuals;
+  std::vector<Matrix12d> tangents;
+  void addPair(int a, int b, const Vector12d& residual, const Matrix12d* k) override {
+    nodes.emplace_back(a, b);
+    residuals.push_back(residual);
+    tangents.push_back(k ? *k : Matrix12d::Zero());
+  }
+};
+
+TEST(UniformLineLoad, EightAtOnceMatchOneAtATime) {
+  // Gravity and line loads go eight elements at a time: each element gets what it gets alone.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Model model;
+  model.sections.resize(1);
+  model.addStraightLine("pipe", 0, Eigen::Vector3d::Zero(), Eigen::Vector3d(11, 0, 0),
+                        std::vector<double>(11, 1.0));
+  Configuration configuration = Configuration::reference(model);
+  for (Eigen::Vector3d& x : configuration.position) x += 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const Environment environment;
+  const std::vector<int> elements{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  const EvaluationContext c{model, configuration, environment, elements, 1.0};
+  std::vector<Eigen::Vector3d> q;
+  for (int e = 0; e < 11; ++e) q.emplace_back(100 * u(rng), 100 * u(rng), -1000 * (1 + u(rng)));
+  PairsSink batched, alone;
+  addUniformLineLoads(c, elements.data(), 8, q.data(), batched);
+  addUniformLineLoads(c, elements.data() + 8, 3, q.data() + 8, batched);
+  for (int e = 0; e < 11; ++e) addUniformLineLoad(c, e, q[e], alone);
+  ASSERT_EQ(batched.nodes, alone.nodes);
+  for (int e = 0; e < 11; ++e) {
+    EXPECT_EQ(batched.residuals[e], alone.residuals[e]) << e;
+    EXPECT_EQ(batched.tangents[e], alone.tangents[e]) << e;
+  }
+}
+
 }  // namespace
 }  // namespace pipelay
