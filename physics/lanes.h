@@ -1,6 +1,6 @@
 // Lanes: eight doubles that every arithmetic operation treats at once, one per element, as an
-// Eigen scalar. A kernel written once for a scalar type S (the beam's corotational element) then
-// runs for one element with S = double and for eight with S = Lanes, each Lanes operation one
+// Eigen scalar. A kernel written once for a scalar type S (the beam's corotational element,
+// Morison's and buoyancy's loads) runs for one element with S = double and for eight with S = Lanes, each Lanes operation one
 // AVX-512 instruction (two AVX2 or four SSE2 ones on processors without it: GCC's vector
 // extensions lower the width to what the target has). Every lane follows the same operations in
 // the same order, so a lane's result does not depend on the lane it sits in or on its neighbours.
@@ -27,8 +27,9 @@ struct Lanes {
   Vector v;
 
   Lanes() = default;  // uninitialised, as a double: Eigen's matrices of Lanes are not zeroed
-  Lanes(double x) : v{x, x, x, x, x, x, x, x} {}  // NOLINT: a scalar broadcast, as Eigen expects
-  Lanes(int x) : Lanes(static_cast<double>(x)) {}  // NOLINT: Eigen's Scalar(0), Scalar(1)
+  // Implicit, as Eigen expects of a scalar: a broadcast (Eigen's Scalar(0), 0.5 * v, ...).
+  Lanes(double x) : v{x, x, x, x, x, x, x, x} {}
+  Lanes(int x) : Lanes(static_cast<double>(x)) {}
   explicit Lanes(Vector x) : v(x) {}
 
   double operator[](int i) const { return v[i]; }

@@ -7,7 +7,8 @@
 // (3)), the same strain energy 1/2 d_l^T K_l d_l. Only the way its first and second derivatives are
 // obtained differs: the oracle carries a 9x9 Hessian through every one of a few hundred arithmetic
 // operations; here the derivatives are assembled from a handful of closed-form pieces, about 50
-// times faster (0.65 us against 32 us with the tangent; tools/benchmarks/element_benchmark.cpp).
+// times faster (0.54 us against 27 us with the tangent, one element at a time; 0.135 us per
+// element eight at a time; tools/benchmarks/element_benchmark.cpp).
 //
 // Variables. The energy depends on the nodes through nine numbers a = [c, alpha, beta]: the change
 // c of the chord x2 - x1 and the spins alpha, beta of the two triads (T <- exp(~alpha) T,
