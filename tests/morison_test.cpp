@@ -460,6 +460,19 @@ TEST(Morison, EightAtOnceMatchOneAtATime) {
           }
         }
       }
+      // The added mass from the same batch (lanes), against elementAddedMassBlocks (zero for the
+      // dry elements, exactly).
+      Vector12Lanes lanes;
+      AddedMassBlocks added[kMorisonLanes];
+      elementMorisonResiduals(count, batch, velocityFactor, lanes, nullptr, added);
+      for (int i = 0; i < count; ++i) {
+        const MorisonElement& e = batch[i];
+        const AddedMassBlocks one = elementAddedMassBlocks(e.x1, e.x2, e.coefficients, e.surface);
+        const double scale =
+            std::max(one.node1.cwiseAbs().maxCoeff(), one.node2.cwiseAbs().maxCoeff());
+        EXPECT_LE((added[i].node1 - one.node1).cwiseAbs().maxCoeff(), 1e-13 * scale) << i;
+        EXPECT_LE((added[i].node2 - one.node2).cwiseAbs().maxCoeff(), 1e-13 * scale) << i;
+      }
     }
   EXPECT_GT(dry, 10);  // dry elements share batches with wet ones
 }

@@ -165,8 +165,9 @@ std::string CorotationalBeam::checkConverged(const EvaluationContext& c) const {
     // 90 degrees between a nodal triad and the frame the element is not a pipe any more.
     const BeamElement& element = c.model.elements[e];
     for (int node : element.node) {
-      const Eigen::Matrix3d relative = r.frame.transpose() * c.configuration.rotation[node].toRotationMatrix();
-      const double cosine = std::clamp(0.5 * (relative.trace() - 1.0), -1.0, 1.0);
+      // trace(E^T T) without the rest of the product.
+      const double trace = r.frame.cwiseProduct(c.configuration.rotation[node].toRotationMatrix()).sum();
+      const double cosine = std::clamp(0.5 * (trace - 1.0), -1.0, 1.0);
       if (cosine >= minCosine) continue;
       const double angle = std::acos(cosine);
       return "beam: element " + std::to_string(e) + " has node " + std::to_string(node) +

@@ -139,6 +139,7 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
   int nodeA[kMorisonLanes], nodeB[kMorisonLanes];
   Vector12Lanes residual;
   Matrix12Lanes K;
+  AddedMassBlocks addedMass[kMorisonLanes];
   const int count = static_cast<int>(c.elements.size());
   for (int first = 0; first < count; first += kMorisonLanes) {
     const int size = std::min(kMorisonLanes, count - first);
@@ -160,14 +161,13 @@ void Hydrodynamics::addContributions(const EvaluationContext& c, ContributionSin
       // The water surface over the element's middle: the wave's, or still water.
       m.surface = surfaceOverElement(c, e, 0.5 * (m.x1 + m.x2));
     }
-    elementMorisonResiduals(size, batch, c.velocityFactor, residual, tangent ? &K : nullptr);
+    elementMorisonResiduals(size, batch, c.velocityFactor, residual, tangent ? &K : nullptr,
+                            addedMass_ > 0 ? addedMass : nullptr);
     sink.addPairs(size, nodeA, nodeB, residual.data(), tangent ? K.data() : nullptr);
     if (addedMass_ > 0)
       for (int i = 0; i < size; ++i) {
-        const AddedMassBlocks M = elementAddedMassBlocks(batch[i].x1, batch[i].x2,
-                                                         batch[i].coefficients, batch[i].surface);
-        sink.addNodeMass(nodeA[i], M.node1);
-        sink.addNodeMass(nodeB[i], M.node2);
+        sink.addNodeMass(nodeA[i], addedMass[i].node1);
+        sink.addNodeMass(nodeB[i], addedMass[i].node2);
       }
   }
 }

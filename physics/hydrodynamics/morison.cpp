@@ -257,7 +257,8 @@ Vector12d elementMorisonResidual(const Eigen::Vector3d& x1, const Eigen::Vector3
 }
 
 void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
-                             Vector12Lanes& residual, Matrix12Lanes* K) {
+                             Vector12Lanes& residual, Matrix12Lanes* K,
+                             AddedMassBlocks* addedMass) {
   if (count < 1 || count > kMorisonLanes)
     throw std::invalid_argument("elementMorisonResiduals: 1 to 8 elements");
   static_assert(Lanes::kCount == kMorisonLanes);
@@ -309,6 +310,22 @@ void elementMorisonResiduals(int count, const MorisonElement* elements, double v
       f.db2[j].set(l, s.db2[j]);
       f.dbm1[j].set(l, s.dbm1[j]);
       f.dbm2[j].set(l, s.dbm2[j]);
+    }
+  }
+  if (addedMass) {
+    // rho C_a A L b_i (I - e1 e1^T) per node, as elementAddedMassBlocks (zero for a dry element:
+    // b = 0). The density is the water's, not the residual's negated one.
+    const Eigen::Matrix<Lanes, 3, 1> chord = x2 - x1;
+    const Lanes L = sqrt(chord.squaredNorm());
+    const Eigen::Matrix<Lanes, 3, 1> e1 = chord / L;
+    Eigen::Matrix<Lanes, 3, 3> normal = -e1 * e1.transpose();
+    normal.diagonal().array() += Lanes(1.0);
+    const Lanes m = -c.waterDensity * c.addedMass * c.area() * L;
+    const Eigen::Matrix<Lanes, 3, 3> blocks[2] = {(m * f.b1) * normal, (m * f.b2) * normal};
+    double* to[Lanes::kCount];
+    for (int n = 0; n < 2; ++n) {
+      for (int l = 0; l < count; ++l) to[l] = (n == 0 ? addedMass[l].node1 : addedMass[l].node2).data();
+      unpackLanes(blocks[n].data(), 9, count, to);
     }
   }
   if (!anyWet) {

@@ -109,10 +109,6 @@ struct MorisonElement {
 constexpr int kMorisonLanes = 8;
 void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
                              Vector12d* residual, Matrix12d* K);
-// The same left in lanes, element i in lane i (what the hydrodynamics module hands to
-// ContributionSink::addPairs without unpacking it).
-void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
-                             Vector12Lanes& residual, Matrix12Lanes* K);
 
 // The element's lumped added-mass matrix (kg), acting on the nodal accelerations [a1 alpha1 a2
 // alpha2]: rho C_a A L b_i (I - e1 e1^T) on node i's translational block (b_i the submersion factors
@@ -127,6 +123,13 @@ struct AddedMassBlocks {
 };
 AddedMassBlocks elementAddedMassBlocks(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                                        const MorisonCoefficients& c, double surface);
+
+// elementMorisonResiduals left in lanes, element i in lane i (what the hydrodynamics module hands
+// to ContributionSink::addPairs without unpacking it), and when addedMass is given each element's
+// elementAddedMassBlocks into addedMass[i] (to round-off).
+void elementMorisonResiduals(int count, const MorisonElement* elements, double velocityFactor,
+                             Vector12Lanes& residual, Matrix12Lanes* K,
+                             AddedMassBlocks* addedMass = nullptr);
 
 // A current profile: horizontal speed and direction against depth below the surface, linearly
 // interpolated between the given points (speed and direction separately; direction in radians
