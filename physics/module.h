@@ -42,14 +42,20 @@ class ContributionSink {
                         const Lanes* tangent) {
     Vector12d r[Lanes::kCount];
     Matrix12d t[Lanes::kCount];
+    unpackPairs(count, residual, tangent, r, t);
+    for (int l = 0; l < count; ++l) addPair(nodeA[l], nodeB[l], r[l], tangent ? &t[l] : nullptr);
+  }
+
+  // Lane l of residual[0..11] into r[l] and, unless tangent is null, of tangent[0..143] into t[l],
+  // for l < count.
+  static void unpackPairs(int count, const Lanes* residual, const Lanes* tangent, Vector12d* r,
+                          Matrix12d* t) {
     double* to[Lanes::kCount];
     for (int l = 0; l < count; ++l) to[l] = r[l].data();
     unpackLanes(residual, 12, count, to);
-    if (tangent) {
-      for (int l = 0; l < count; ++l) to[l] = t[l].data();
-      unpackLanes(tangent, 144, count, to);
-    }
-    for (int l = 0; l < count; ++l) addPair(nodeA[l], nodeB[l], r[l], tangent ? &t[l] : nullptr);
+    if (!tangent) return;
+    for (int l = 0; l < count; ++l) to[l] = t[l].data();
+    unpackLanes(tangent, 144, count, to);
   }
   // A one-node contribution ordered [u, w].
   virtual void addNode(int node, const Vector6d& residual, const Matrix6d* tangent) = 0;

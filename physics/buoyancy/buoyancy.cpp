@@ -256,12 +256,7 @@ void elementBuoyancies(int count, const BuoyancyElement* elements, const Buoyanc
   Vector12Lanes F;
   Matrix12Lanes T;
   elementBuoyancies(count, elements, options, F, dF ? &T : nullptr);
-  double* to[Lanes::kCount];
-  for (int l = 0; l < count; ++l) to[l] = force[l].data();
-  unpackLanes(F.data(), 12, count, to);
-  if (!dF) return;
-  for (int l = 0; l < count; ++l) to[l] = dF[l].data();
-  unpackLanes(T.data(), 144, count, to);
+  ContributionSink::unpackPairs(count, F.data(), dF ? T.data() : nullptr, force, dF);
 }
 
 Buoyancy::Buoyancy(const ModuleParameters& p, const Model& model)

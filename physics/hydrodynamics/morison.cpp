@@ -342,12 +342,7 @@ void elementMorisonResiduals(int count, const MorisonElement* elements, double v
   Vector12Lanes F;
   Matrix12Lanes T;
   elementMorisonResiduals(count, elements, velocityFactor, F, K ? &T : nullptr);
-  double* to[Lanes::kCount];
-  for (int l = 0; l < count; ++l) to[l] = residual[l].data();
-  unpackLanes(F.data(), 12, count, to);
-  if (!K) return;
-  for (int l = 0; l < count; ++l) to[l] = K[l].data();
-  unpackLanes(T.data(), 144, count, to);
+  ContributionSink::unpackPairs(count, F.data(), K ? T.data() : nullptr, residual, K);
 }
 
 AddedMassBlocks elementAddedMassBlocks(const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
