@@ -8,18 +8,25 @@
 
 namespace pipelay {
 
-inline double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+// For 3-vectors of any scalar (double, or Lanes for the kernels that evaluate eight elements at
+// once) and any expression of them.
+template <typename A, typename B>
+inline typename A::Scalar dot3(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-inline Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+template <typename A, typename B>
+inline Eigen::Matrix<typename A::Scalar, 3, 1> cross3(const Eigen::MatrixBase<A>& a,
+                                                       const Eigen::MatrixBase<B>& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
 // ~v M: v crossed into every column of M (cheaper than the product with skew(v)).
-inline Eigen::Matrix3d crossColumns(const Eigen::Vector3d& v, const Eigen::Matrix3d& M) {
-  Eigen::Matrix3d r;
-  for (int j = 0; j < 3; ++j) r.col(j) = cross3(v, M.col(j));
+template <typename V, typename M>
+inline Eigen::Matrix<typename V::Scalar, 3, 3> crossColumns(const Eigen::MatrixBase<V>& v,
+                                                            const Eigen::MatrixBase<M>& m) {
+  Eigen::Matrix<typename V::Scalar, 3, 3> r;
+  for (int j = 0; j < 3; ++j) r.col(j) = cross3(v, m.col(j));
   return r;
 }
 

@@ -55,6 +55,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "vector3.h"
+
 namespace pipelay {
 
 namespace {
@@ -103,10 +105,12 @@ inline SineRange rangeOf(const Eigen::Array<double, 6, 1>& x) {
   return {!(largest < 1.0), largest <= 0.125};
 }
 inline SineRange rangeOf(const Eigen::Array<Lanes, 6, 1>& x) {
-  Lanes::Mask usable = abs(x[0]) < Lanes(1.0), series = abs(x[0]) <= Lanes(0.125);
+  const Lanes first = abs(x[0]);
+  Lanes::Mask usable = first < Lanes(1.0), series = first <= Lanes(0.125);
   for (int k = 1; k < 6; ++k) {
-    usable &= abs(x[k]) < Lanes(1.0);  // false for NaN
-    series &= abs(x[k]) <= Lanes(0.125);
+    const Lanes magnitude = abs(x[k]);
+    usable &= magnitude < Lanes(1.0);  // false for NaN
+    series &= magnitude <= Lanes(0.125);
   }
   return {!all(usable), all(series)};
 }
@@ -147,13 +151,6 @@ struct Kernel {
   static Matrix3 crossRows(const Matrix3& X, const Vector3& w) {
     Matrix3 r;
     for (int i = 0; i < 3; ++i) r.row(i) = X.row(i).cross(w.transpose());
-    return r;
-  }
-
-  // ~v M: v crossed into every column of M (cheaper than the product with skew(v)).
-  static Matrix3 crossColumns(const Vector3& v, const Matrix3& M) {
-    Matrix3 r;
-    for (int j = 0; j < 3; ++j) r.col(j) = v.cross(M.col(j));
     return r;
   }
 

@@ -35,18 +35,6 @@ struct Kernel {
     Slopes f;
   };
 
-  static S dot(const Vector3& a, const Vector3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-  static Vector3 cross(const Vector3& a, const Vector3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
-  static Matrix3 skew(const Vector3& v) {
-    Matrix3 s;
-    s << S(0), -v.z(), v.y(), v.z(), S(0), -v.x(), -v.y(), v.x(), S(0);
-    return s;
-  }
-  static double sqrt(double x) { return std::sqrt(x); }
-  static Lanes sqrt(const Lanes& x) { return pipelay::sqrt(x); }
-
   // Block (b, j) of the 12x12 derivative: force/moment block b = 0..3 of [F1 M1 F2 M2], variable
   // block j = 0..3 of [du1 w1 du2 w2].
   static Eigen::Block<Matrix12, 3, 3> block(Matrix12& m, int b, int j) {
@@ -116,7 +104,7 @@ struct Kernel {
     if (!areaMismatch) {
       const Vector3 tdg = (sP * inverseC * inverseC) * t;  // P t dg/dC
       viaChord += tdg * (A * t).transpose();
-      viaSpin += tdg * cross(t, e1).transpose();
+      viaSpin += tdg * cross3(t, e1).transpose();
     }
     block(dF, 2 * node, 0) -= viaChord;
     block(dF, 2 * node, 2) += viaChord;
@@ -130,8 +118,9 @@ struct Kernel {
   template <bool kTangent>
   [[gnu::flatten]] static Vector12 buoyancy(const Element& x, const BuoyancyOptions& options,
                                             bool lqIsLength, Matrix12* dF) {
+    using std::sqrt;
     const Vector3 chord = x.x2 - x.x1;
-    const S L = sqrt(dot(chord, chord));
+    const S L = sqrt(dot3(chord, chord));
     const Vector3 e1 = (1.0 / L) * chord;
     const Vector3 k(S(0), S(0), S(1));
     const S& qb = x.qb;
@@ -141,7 +130,7 @@ struct Kernel {
     // by |k - (k.e1) e1| (so a vertical element is no special case); moments about e1 x e_n.
     // The effective-tension model takes the whole vertical q_b k per metre (see buoyancy.h).
     const Vector3 normal = options.effectiveTension ? k : Vector3(k - e1.z() * e1);
-    const Vector3 momentAxis = cross(e1, normal);
+    const Vector3 momentAxis = cross3(e1, normal);
     // The effective-tension model loads the reference volume (a dead load, like gravity, so that
     // it does work only through the motion); the pressure model the current one.
     const S Lq = lqIsLength ? L : x.restLength;
@@ -162,7 +151,7 @@ struct Kernel {
     if (options.effectiveTension) return F;
     // Pressure terms at the nodes, P = q_b h where the node is under water.
     const S P1 = qb * (x.wet1 * x.h1), P2 = qb * (x.wet2 * x.h2);
-    const S inverseC1 = 1.0 / dot(x.t1, e1), inverseC2 = 1.0 / dot(x.u1, e1);
+    const S inverseC1 = 1.0 / dot3(x.t1, e1), inverseC2 = 1.0 / dot3(x.u1, e1);
     // F_b2: the lateral surface of the element cut perpendicular to its nodal axes, against the
     // element cut perpendicular to its chord.
     F.template segment<3>(0) += P1 * (e1 - inverseC1 * x.t1);

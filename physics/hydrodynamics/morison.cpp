@@ -7,6 +7,7 @@
 
 #include "lanes.h"
 #include "submersion.h"
+#include "vector3.h"
 
 namespace pipelay {
 
@@ -38,21 +39,6 @@ struct Kernel {
     S b1, b2, bm1, bm2, db1[2], db2[2], dbm1[2], dbm2[2];
   };
 
-  static S dot(const Vector3& a, const Vector3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-  static Vector3 cross(const Vector3& a, const Vector3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
-  static Matrix3 crossColumns(const Vector3& v, const Matrix3& M) {
-    Matrix3 r;
-    for (int j = 0; j < 3; ++j) r.col(j) = cross(v, M.col(j));
-    return r;
-  }
-  static Matrix3 skew(const Vector3& v) {
-    Matrix3 s;
-    s << S(0), -v.z(), v.y(), v.z(), S(0), -v.x(), -v.y(), v.x(), S(0);
-    return s;
-  }
-
   // q of the header at one node and, when asked, its derivatives: dVr = dq/dv_r, and dChord =
   // dq/dc through the axis alone (e1 = c / |c|, c the chord). With n = v_rn, r = |n|, v_t = v_r.e1,
   // a_t = a_w.e1, P = I - e1 e1^T and de1 = (P / L) dc:
@@ -71,16 +57,17 @@ struct Kernel {
   static NodeLoad nodeLoad(const Vector3& e1, const Vector3& vr, const Vector3& aw,
                            const Coefficients& c, const Matrix3& P, const S& L) {
     using std::abs;
+    using std::sqrt;
     const S rho = c.waterDensity, Dia = c.diameter, A = c.area();
     const S kd = 0.5 * rho * c.dragNormal * Dia, ka = rho * (1.0 + c.addedMass) * A;
-    const S vt = dot(vr, e1);
+    const S vt = dot3(vr, e1);
     const Vector3 vrn = vr - vt * e1;
-    const S n2 = dot(vrn, vrn), r = positivePart(n2, sqrt(n2));
+    const S n2 = dot3(vrn, vrn), r = positivePart(n2, sqrt(n2));
     NodeLoad l;
     l.q = (kd * r) * vrn;
     const S kt = 0.5 * rho * c.dragTangential * kPi * Dia;
     if (c.tangentialDrag) l.q += (kt * abs(vt) * vt) * e1;
-    const S at = dot(aw, e1);
+    const S at = dot3(aw, e1);
     const Vector3 awn = aw - at * e1;
     l.q = l.q + ka * awn;
     if constexpr (kDerivatives) {
@@ -101,8 +88,6 @@ struct Kernel {
   static Lanes positivePart(const Lanes& test, const Lanes& value) {
     return select(Lanes(0.0) < test, value, Lanes(0.0));
   }
-  static double sqrt(double x) { return std::sqrt(x); }
-  static Lanes sqrt(const Lanes& x) { return pipelay::sqrt(x); }
 
   // elementMorison, the scheme of the header: returns F and, when kDerivatives, writes
   // T = dF/dx + velocityFactor dF/dv over [du1 w1 du2 w2] (the spin columns zero) and, when dFdv
@@ -121,18 +106,19 @@ struct Kernel {
                                            const Vector3& v2, const Water& w1, const Water& w2,
                                            const Coefficients& c, const Slopes& f,
                                            const S& velocityFactor, Matrix12* T, Matrix12* dFdv) {
+    using std::sqrt;
     Vector12 F = Vector12::Zero();
     if constexpr (kDerivatives)
       if (dFdv) dFdv->setZero();
     const Vector3 chord = x2 - x1;
-    const S L = sqrt(dot(chord, chord));
+    const S L = sqrt(dot3(chord, chord));
     const Vector3 e1 = (1.0 / L) * chord;
     Matrix3 P;
     if constexpr (kDerivatives) P = Matrix3::Identity() - e1 * e1.transpose();
     const NodeLoad n[2] = {nodeLoad<kDerivatives>(e1, w1.velocity - v1, w1.acceleration, c, P, L),
                            nodeLoad<kDerivatives>(e1, w2.velocity - v2, w2.acceleration, c, P, L)};
     const Vector3 qbar = 0.5 * (n[0].q + n[1].q);
-    const Vector3 moment = cross(e1, qbar);
+    const Vector3 moment = cross3(e1, qbar);
     const S b[2] = {f.b1, f.b2}, bm[2] = {f.bm1, f.bm2};
     for (int i = 0; i < 2; ++i) {
       F.template segment<3>(6 * i) = (b[i] * L) * n[i].q;

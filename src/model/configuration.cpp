@@ -13,12 +13,6 @@ Configuration Configuration::reference(const Model& model) {
   return c;
 }
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 Eigen::Quaterniond rotationQuaternion(const Eigen::Vector3d& theta) {
   const double angle = theta.norm();
   const double half = 0.5 * angle;

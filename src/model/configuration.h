@@ -31,6 +31,14 @@ Eigen::Quaterniond rotationQuaternion(const Eigen::Vector3d& rotationVector);
 Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q);
 // Tangent operator T(theta): the spin of exp(theta) under a change d theta is T(theta) d theta.
 Eigen::Matrix3d rotationTangent(const Eigen::Vector3d& rotationVector);
-Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+// ~v, the cross-product matrix (~v x = v x x), of a 3-vector of any scalar (double, or Lanes for
+// the kernels that evaluate eight elements at once) or any expression of one.
+template <typename V>
+Eigen::Matrix<typename V::Scalar, 3, 3> skew(const Eigen::MatrixBase<V>& v) {
+  using S = typename V::Scalar;
+  Eigen::Matrix<S, 3, 3> s;
+  s << S(0), -v.z(), v.y(), v.z(), S(0), -v.x(), -v.y(), v.x(), S(0);
+  return s;
+}
 
 }  // namespace pipelay
