@@ -18,4 +18,28 @@ void addUniformLineLoad(const EvaluationContext& context, int element, const Eig
 void addUniformLineLoads(const EvaluationContext& context, const int* elements, int count,
                          const Eigen::Vector3d* q, ContributionSink& sink);
 
+// A module's uniform line loads collected Lanes::kCount elements at a time (in the order they
+// are added) for addUniformLineLoads; finish() adds the rest.
+class UniformLineLoadBatch {
+ public:
+  UniformLineLoadBatch(const EvaluationContext& context, ContributionSink& sink)
+      : context_(context), sink_(sink) {}
+  void add(int element, const Eigen::Vector3d& q) {
+    elements_[count_] = element;
+    q_[count_] = q;
+    if (++count_ == Lanes::kCount) finish();
+  }
+  void finish() {
+    if (count_ > 0) addUniformLineLoads(context_, elements_, count_, q_, sink_);
+    count_ = 0;
+  }
+
+ private:
+  const EvaluationContext& context_;
+  ContributionSink& sink_;
+  int elements_[Lanes::kCount];
+  Eigen::Vector3d q_[Lanes::kCount];
+  int count_ = 0;
+};
+
 }  // namespace pipelay

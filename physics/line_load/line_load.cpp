@@ -18,20 +18,10 @@ LineLoad::LineLoad(const ModuleParameters& p, const Model& model)
 }
 
 void LineLoad::addContributions(const EvaluationContext& c, ContributionSink& sink) const {
-  // Lanes::kCount loaded elements at a time, in their order (distributed_load.h).
-  int batch[Lanes::kCount];
-  Eigen::Vector3d q[Lanes::kCount];
-  int count = 0;
-  for (int e : c.elements) {
-    if (!loadedLine_[c.model.elements[e].line]) continue;
-    batch[count] = e;
-    q[count] = c.loadFactor * q_;
-    if (++count == Lanes::kCount) {
-      addUniformLineLoads(c, batch, count, q, sink);
-      count = 0;
-    }
-  }
-  if (count > 0) addUniformLineLoads(c, batch, count, q, sink);
+  UniformLineLoadBatch batch(c, sink);
+  for (int e : c.elements)
+    if (loadedLine_[c.model.elements[e].line]) batch.add(e, c.loadFactor * q_);
+  batch.finish();
 }
 
 }  // namespace pipelay
