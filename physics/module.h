@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "environment.h"
@@ -155,6 +156,34 @@ struct SummaryLine {
   std::string unit;
 };
 
+// Figures in the order they are added (PhysicsModule::addSummary). The stage runner refills one at
+// every accepted time step: clear() keeps the entries, and add() rewrites an entry's label or
+// unit only where it differs from what it is given, so that a step's figures allocate nothing.
+class SummaryLines {
+ public:
+  void clear() { size_ = 0; }
+  // The figure "<prefix><label>: value unit".
+  void add(std::string_view prefix, std::string_view label, double value, std::string_view unit) {
+    if (size_ == lines_.size()) lines_.emplace_back();
+    SummaryLine& line = lines_[size_++];
+    const std::string_view current = line.label;
+    if (current.size() != prefix.size() + label.size() || current.substr(0, prefix.size()) != prefix ||
+        current.substr(prefix.size()) != label)
+      line.label.assign(prefix).append(label);
+    if (line.unit != unit) line.unit.assign(unit);
+    line.value = value;
+  }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const SummaryLine& operator[](size_t i) const { return lines_[i]; }
+  const SummaryLine* begin() const { return lines_.data(); }
+  const SummaryLine* end() const { return lines_.data() + size_; }
+
+ private:
+  std::vector<SummaryLine> lines_;  // the first size_ are the figures
+  size_t size_ = 0;
+};
+
 // A module's history for checkpoints: named arrays of doubles (restored bit for bit).
 using ModuleState = std::map<std::string, std::vector<double>>;
 
@@ -202,7 +231,7 @@ class PhysicsModule {
   virtual void restoreState(const ModuleState&) {}
   // Figures for the end-of-run summary; reactions: support reactions per node.
   virtual void addSummary(const EvaluationContext&, const std::vector<Vector6d>& /*reactions*/,
-                          std::vector<SummaryLine>&) const {}
+                          SummaryLines&) const {}
 };
 
 }  // namespace pipelay

@@ -316,7 +316,7 @@ void Seabed::addElementResults(const EvaluationContext& c, ElementResults& resul
 }
 
 void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>& reactions,
-                        std::vector<SummaryLine>& lines) const {
+                        SummaryLines& lines) const {
   for (const Line& line : c.model.lines) {
     // The top: the last node of the line's last element in play (an A&R cable let go no longer
     // is the line's top).
@@ -333,7 +333,6 @@ void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>&
       if (force > 0) touchdown = n;
     }
     if (touchdown < 0) continue;
-    const std::string name = line.name + " ";
     const Eigen::Vector3d& xt = c.configuration.position[top];
     const Eigen::Vector3d& xd = c.configuration.position[touchdown];
     const Eigen::Vector3d axis = c.configuration.rotation[top] * Eigen::Vector3d::UnitX();
@@ -342,16 +341,15 @@ void Seabed::addSummary(const EvaluationContext& c, const std::vector<Vector6d>&
       suspended += (c.configuration.position[n + 1] - c.configuration.position[n]).norm();
     // Top tension: the support's pull along the pipe's axis, what the tensioner holds (and what
     // a cable-model tool reports); the whole reaction also carries the end's shear.
-    lines.push_back({name + "top tension", reactions[top].head<3>().dot(axis) / 1e3, "kN"});
-    lines.push_back({name + "top reaction", reactions[top].head<3>().norm() / 1e3, "kN"});
-    lines.push_back({name + "departure angle",
-                     std::atan2(std::abs(axis.z()), std::hypot(axis.x(), axis.y())) * 180 / kPi,
-                     "deg"});
-    lines.push_back({name + "touchdown x", xd.x(), "m"});
-    lines.push_back({name + "touchdown node", double(touchdown), ""});
-    lines.push_back({name + "layback", std::hypot(xt.x() - xd.x(), xt.y() - xd.y()), "m"});
-    lines.push_back({name + "suspended length", suspended, "m"});
-    lines.push_back({name + "seabed reaction", total / 1e3, "kN"});
+    lines.add(line.name, " top tension", reactions[top].head<3>().dot(axis) / 1e3, "kN");
+    lines.add(line.name, " top reaction", reactions[top].head<3>().norm() / 1e3, "kN");
+    lines.add(line.name, " departure angle",
+              std::atan2(std::abs(axis.z()), std::hypot(axis.x(), axis.y())) * 180 / kPi, "deg");
+    lines.add(line.name, " touchdown x", xd.x(), "m");
+    lines.add(line.name, " touchdown node", double(touchdown), "");
+    lines.add(line.name, " layback", std::hypot(xt.x() - xd.x(), xt.y() - xd.y()), "m");
+    lines.add(line.name, " suspended length", suspended, "m");
+    lines.add(line.name, " seabed reaction", total / 1e3, "kN");
   }
 }
 

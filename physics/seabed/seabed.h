@@ -96,7 +96,7 @@ class Seabed : public PhysicsModule {
   // horizontal, touchdown point (the contact node nearest the top), layback (horizontal distance
   // from touchdown to top), suspended length, total seabed reaction.
   void addSummary(const EvaluationContext& context, const std::vector<Vector6d>& reactions,
-                  std::vector<SummaryLine>& lines) const override;
+                  SummaryLines& lines) const override;
 
  private:
   NodeContact contactAt(const EvaluationContext& c, int node) const;

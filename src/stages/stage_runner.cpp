@@ -339,20 +339,19 @@ void StageRunner::finishStage(const StageSpec& stage, const std::map<LoadKey, Ve
   }
   stageLines_.push_back({"stage " + stage.name + " steps", double(steps), ""});
   // The modules' figures at the end of every stage (the lay figures of each phase, say).
-  std::vector<SummaryLine> figures;
+  SummaryLines figures;
   problem_.addSummary(configuration_, reactions_, figures);
   addWinchFigures(stage, reactions_, figures);
-  for (SummaryLine& line : figures) {
-    line.label = "stage " + stage.name + " " + line.label;
-    stageLines_.push_back(line);
-  }
+  for (const SummaryLine& line : figures)
+    stageLines_.push_back({"stage " + stage.name + " " + line.label, line.value, line.unit});
   stageLines_.push_back({"stage " + stage.name + " newton iterations", double(iterations), ""});
 }
 
-std::vector<SummaryLine> StageRunner::acceptedFigures(const StageSpec& stage,
-                                                      const std::vector<Vector6d>& reactions,
-                                                      const ElementResults& results) {
-  std::vector<SummaryLine> figures;
+const SummaryLines& StageRunner::acceptedFigures(const StageSpec& stage,
+                                                 const std::vector<Vector6d>& reactions,
+                                                 const ElementResults& results) {
+  SummaryLines& figures = stepFigures_;
+  figures.clear();
   problem_.addSummary(configuration_, reactions, figures);
   addWinchFigures(stage, reactions, figures);
   updateEnvelope(figures, results);
@@ -362,7 +361,7 @@ std::vector<SummaryLine> StageRunner::acceptedFigures(const StageSpec& stage,
 void StageRunner::recordHistory(const StageSpec& stage, const std::vector<Vector6d>& reactions,
                                 const ElementResults& results, StageWriter* writer) {
   // The modules' figures (top tension, touchdown, ...) and the chosen nodes' displacements.
-  const std::vector<SummaryLine> figures = acceptedFigures(stage, reactions, results);
+  const SummaryLines& figures = acceptedFigures(stage, reactions, results);
   if (!writer) return;
   // The columns are named at a stage's first row, and again when the figures change (a line's
   // seabed figures appear when it first touches down); comparing the labels costs no strings.
@@ -639,7 +638,7 @@ void StageRunner::findOrphans(bool atRest) {
 }
 
 void StageRunner::addWinchFigures(const StageSpec& stage, const std::vector<Vector6d>& reactions,
-                                  std::vector<SummaryLine>& lines) const {
+                                  SummaryLines& lines) const {
   if (!stage.winch) return;
   const int index = segmentIndex(stage.winch->segment);
   const Segment& s = model_.segments[index];
@@ -658,8 +657,8 @@ void StageRunner::addWinchFigures(const StageSpec& stage, const std::vector<Vect
     for (size_t c = 0; c < results.names.size(); ++c)
       if (results.names[c] == "wall tension") tension = results.values[c][s.firstElement + s.elementCount - 1];
   }
-  lines.push_back({"winch " + s.name + " tension", tension / 1e3, "kN"});
-  lines.push_back({"winch " + s.name + " length", segmentLength(index), "m"});
+  lines.add("winch " + s.name, " tension", tension / 1e3, "kN");
+  lines.add("winch " + s.name, " length", segmentLength(index), "m");
 }
 
 bool StageRunner::stopConditionMet(const StageSpec& stage) const {
@@ -671,7 +670,7 @@ bool StageRunner::stopConditionMet(const StageSpec& stage) const {
   return false;
 }
 
-void StageRunner::updateEnvelope(const std::vector<SummaryLine>& figures,
+void StageRunner::updateEnvelope(const SummaryLines& figures,
                                  const ElementResults& results) {
   // The entries of these columns and figures, found by name only when the names change (a line's
   // seabed figures appear when it first touches down): at every time step, no string look-ups.
@@ -792,7 +791,9 @@ std::vector<SummaryLine> StageRunner::summary() const {
     const char* axis[3] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) lines.push_back({line.name + ".end " + axis[i], x[i], "m"});
   }
-  problem_.addSummary(configuration_, reactions_, lines);
+  SummaryLines figures;
+  problem_.addSummary(configuration_, reactions_, figures);
+  lines.insert(lines.end(), figures.begin(), figures.end());
   // Summed support reactions per node set named in the last stage's boundary conditions.
   if (!scene_.stages.empty())
     for (const BoundaryConditionSpec& bc : scene_.stages.back().boundaryConditions) {

@@ -102,9 +102,9 @@ class StageRunner {
   void runStatic(const StageSpec& stage, int index, const RunOptions& options);
   void runDynamic(const StageSpec& stage, int index, const RunOptions& options);
   // The modules' and the winch's figures at an accepted state, which also join the envelope.
-  std::vector<SummaryLine> acceptedFigures(const StageSpec& stage,
-                                           const std::vector<Vector6d>& reactions,
-                                           const ElementResults& results);
+  // Valid until the next call.
+  const SummaryLines& acceptedFigures(const StageSpec& stage, const std::vector<Vector6d>& reactions,
+                                      const ElementResults& results);
   // One row of a dynamic stage's history.csv at the current state.
   void recordHistory(const StageSpec& stage, const std::vector<Vector6d>& reactions,
                      const ElementResults& results, StageWriter* writer);
@@ -129,11 +129,11 @@ class StageRunner {
   // along the cable where the winch holds it (the segment's end node, prescribed: on the vessel),
   // else the wall tension of the segment's last element.
   void addWinchFigures(const StageSpec& stage, const std::vector<Vector6d>& reactions,
-                       std::vector<SummaryLine>& lines) const;
+                       SummaryLines& lines) const;
   bool stopConditionMet(const StageSpec& stage) const;
   // The envelope over every accepted step of every stage: extremes of the element results and of
   // the modules' figures (top tension, touchdown, ...).
-  void updateEnvelope(const std::vector<SummaryLine>& figures, const ElementResults& results);
+  void updateEnvelope(const SummaryLines& figures, const ElementResults& results);
   std::vector<Goal> goals(const StageSpec& stage) const;
   // The stage's prescribed DOF at load factor lambda (time: for a vessel-following node).
   std::vector<NodalConstraint> constraintsAt(const std::vector<Goal>& goals, double lambda,
@@ -163,6 +163,7 @@ class StageRunner {
   std::optional<DynamicProgress> resume_;  // a dynamic stage to pick up in the middle
   std::vector<char> orphan_;               // per node: no active element touches it
   ElementResults stepResults_;  // a dynamic stage's element results, refilled at every step
+  SummaryLines stepFigures_;    // acceptedFigures', refilled at every step
   std::map<std::string, Extremes> envelope_;
   // updateEnvelope's entries of the last step's columns and figures (keys: their names, in order;
   // a slot null until the entry exists). Cleared with envelope_.

@@ -597,7 +597,7 @@ void StaticProblem::commit(const Configuration& configuration) {
 
 void StaticProblem::addSummary(const Configuration& configuration,
                                const std::vector<Vector6d>& reactions,
-                               std::vector<SummaryLine>& lines) const {
+                               SummaryLines& lines) const {
   const EvaluationContext context{model_, configuration, environment_, allElements_,
                                   moduleLoadFactor_};
   for (const auto& module : modules_)

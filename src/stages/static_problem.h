@@ -137,7 +137,7 @@ class StaticProblem : public NonlinearProblem {
   void commit(const Configuration& configuration);
   // Every module's summary figures at a configuration.
   void addSummary(const Configuration& configuration, const std::vector<Vector6d>& reactions,
-                  std::vector<SummaryLine>& lines) const;
+                  SummaryLines& lines) const;
   // Modules (by name) that sit out the steps to come; the others act. Their history stays.
   void setInactiveModules(std::vector<std::string> names) { inactive_ = std::move(names); }
   bool active(const PhysicsModule& module) const {
