@@ -558,7 +558,7 @@ class TimedGroup : public NOX::Thyra::Group {
   // factors of W (updateLOWS), J dx = F solved from zero, dx negated in place; the same solve
   // criteria and the same record of the linear solve.
   NOX::Abstract::Group::ReturnType newtonStep(Teuchos::ParameterList& p) {
-    updateLOWS();
+    factorJacobian();
     const size_t n = ownedValues(static_cast<const NOX::Abstract::Vector&>(*newton_vec_)).size;
     double* dx = ownedValues(*newton_vec_);
     std::fill(dx, dx + n, 0.0);
@@ -586,6 +586,20 @@ class TimedGroup : public NOX::Thyra::Group {
                                     ? NOX::Abstract::Group::NotConverged
                                     : NOX::Abstract::Group::Failed;
     return last_linear_solve_status_;
+  }
+
+  // NOX::Thyra::Group::updateLOWS for a group without scaling vectors or preconditioner (this
+  // one's): the linear solver set up (factored) for W, from one linear-op source of W kept for
+  // every factorisation where updateLOWS makes a new one each time (and runs a disabled Teuchos
+  // timer): ~1 us per J-lay time step.
+  void factorJacobian() {
+    if (!prec_.is_null() || !prec_factory_.is_null()) return updateLOWS();
+    if (is_valid_lows_) return;
+    if (wSource_.is_null() || wSource_->getOp().get() != lop_.get())
+      wSource_ = ::Thyra::defaultLinearOpSource<double>(lop_);
+    lows_factory_->initializeOp(wSource_, shared_jacobian_->getObject(this).get(),
+                                ::Thyra::SUPPORT_SOLVE_UNSPECIFIED);
+    is_valid_lows_ = true;
   }
 
   // The reused tangent's step -J_f^{-1} F at the current iterate, its epsilon, and whether the
@@ -633,6 +647,7 @@ class TimedGroup : public NOX::Thyra::Group {
   double lastStepNorm_ = 0;
   bool lastStepNewTangent_ = true;
   RCP<NOX::Thyra::Vector> reusedStep_;
+  RCP<const ::Thyra::LinearOpSourceBase<double>> wSource_;  // factorJacobian's
   double reusedNorm_ = 0, reusedEpsilon_ = 0;
   bool reusedStepHere_ = false, takeReusedStep_ = false;
 };
