@@ -615,5 +615,22 @@ TEST(SolverLayer, BandedSolverSolvesWithTheTransposeOfARowScaledMatrix) {
     }
 }
 
+// The same with the point rows of every node reversed (row 6r + a of A to 6r + 5 - a): the
+// diagonal blocks keep their dominant 20s, now on the anti-diagonal, and a diagonal of U(-1, 1)
+// entries, so eliminating in order meets multipliers of about 20 / U(-1, 1), past the block LU's
+// threshold, and each block must be factored with its row exchanges (the block LU's own, not the
+// band LU's: the permutation stays inside the blocks, so pivoting across them is still not needed).
+TEST(SolverLayer, BandedSolverExchangesRowsInsideBlocksWhoseDiagonalIsSmall) {
+  std::mt19937 rng(41);
+  for (int nodes : {1, 2, 9}) {
+    SCOPED_TRACE(std::to_string(nodes) + " nodes");
+    const Eigen::MatrixXd A = randomChainMatrix(nodes, rng);
+    Eigen::MatrixXd reversed = A;
+    for (int r = 0; r < nodes; ++r)
+      for (int a = 0; a < 6; ++a) reversed.row(6 * r + a) = A.row(6 * r + 5 - a);
+    checkSolvesWithTranspose("auto", reversed, Eigen::VectorXd::Ones(6 * nodes), rng);
+  }
+}
+
 }  // namespace
 }  // namespace pipelay

@@ -245,6 +245,9 @@ class BlockTridiagonalLu {
   // A pivot at this multiple of round-off, relative to the largest entry of its row of A, is
   // cancellation noise: every digit of it was lost in forming the Schur complement.
   static constexpr double kTinyPivot = 64 * std::numeric_limits<double>::epsilon();
+  // The largest multiplier eliminateInOrder accepts: threshold pivoting's 1/u with u = 1/8, a
+  // common choice between stability and keeping the diagonal pivots. Larger ones pivot.
+  static constexpr double kMaxMultiplier = 8;
 
   struct BlockRow {
     long offset[3] = {-1, -1, -1};  // first CSR value of L_i, D_i, U_i; -1 when absent
@@ -258,6 +261,7 @@ class BlockTridiagonalLu {
     Vector6d inverseScale;  // R_i^-1
     Matrix6d c;             // C_i = S_i^-1 U_i (when U_i exists)
     int swap[6];            // elimination step k swapped rows k and swap[k] >= k
+    bool swapped = false;   // any row exchange at all (else the swaps are the identity)
     bool hasC = false;
   };
 
@@ -290,6 +294,38 @@ class BlockTridiagonalLu {
   // Columns from the pivot on get exactly the arithmetic of the textbook loop, and the right half
   // that of the forward substitution L^-1 P.
   static bool eliminate(Augmented& a, NodeFactor& f) {
+    const Augmented original = a;
+    if (eliminateInOrder(a, f)) return true;
+    a = original;
+    return eliminatePivoting(a, f);
+  }
+  // The same elimination with the diagonal pivots, in order, without searching for the largest
+  // (the diagonal blocks of a tangent scaled by rows are nearly symmetric and positive definite,
+  // where Gaussian elimination needs no exchanges): false, to pivot after all, at a tiny pivot or
+  // at a multiplier above kMaxMultiplier, which bounds the growth of the rows as threshold
+  // pivoting does. The search, the exchanges and their branches were a third of factor().
+  static bool eliminateInOrder(Augmented& a, NodeFactor& f) {
+    bool large = false;
+    for (int k = 0; k < 6; ++k) {
+      f.swap[k] = k;
+      const double pivot = a(k, k);
+      if (!(std::abs(pivot) > kTinyPivot && std::abs(pivot) < kInfinity)) return false;
+      const double inversePivot = 1.0 / pivot;
+      f.inversePivot[k] = inversePivot;
+      for (int r = k + 1; r < 6; ++r) {
+        const double m = a(r, k) * inversePivot;
+        large |= !(std::abs(m) <= kMaxMultiplier);
+        f.lu(r, k) = m;
+        a.row(r) -= m * a.row(k);
+      }
+    }
+    if (large) return false;
+    f.swapped = false;
+    f.lu.triangularView<Eigen::Upper>() = a.leftCols<6>();
+    return true;
+  }
+  static bool eliminatePivoting(Augmented& a, NodeFactor& f) {
+    f.swapped = true;
     for (int k = 0; k < 6; ++k) {
       int p = k;
       double largest = std::abs(a(k, k));
@@ -326,8 +362,9 @@ class BlockTridiagonalLu {
   }
   // x <- St^-1 x = U^-1 L^-1 P x.
   static void solveInPlace(const NodeFactor& f, Vector6d& x) {
-    for (int k = 0; k < 6; ++k)
-      if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
+    if (f.swapped)
+      for (int k = 0; k < 6; ++k)
+        if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
     for (int r = 1; r < 6; ++r)
       for (int k = 0; k < r; ++k) x[r] -= f.lu(r, k) * x[k];
     backSubstitute(f, x);
@@ -377,8 +414,9 @@ class BlockTridiagonalLu {
     }
     for (int r = 4; r >= 0; --r)
       for (int k = r + 1; k < 6; ++k) x[r] -= f.lu(k, r) * x[k];
-    for (int k = 5; k >= 0; --k)
-      if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
+    if (f.swapped)
+      for (int k = 5; k >= 0; --k)
+        if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
   }
 
   std::vector<BlockRow> rows_;

@@ -21,7 +21,11 @@
 //  (e) buoyancyCall, morisonCall: one elementBuoyancy / elementMorison (the J-lay's pipe and
 //      coefficients), with and without the tangent, on an element fully under water and on one
 //      crossing the surface, cycling over 64 random states of each; morisonResidualCall: what the
-//      hydrodynamics module calls, one element at a time and eight at once.
+//      hydrodynamics module calls, one element at a time and eight at once;
+//  (f) seaCall: the J-lay's sea (Pierson-Moskowitz, Hs 3 m, Tz 7 s, 100 components) at one point,
+//      what each time step's start costs per node (the water's motion with its gradients and the
+//      surface over it, WaveField::kinematicsBelowSurface) and per element (the surface alone),
+//      cycling over 64 points of the J-lay's water column.
 //
 // The chain is a riser: a vertical steel pipe (Table 4's section, 1 m elements) hanging from a
 // clamped top under its own weight, started from a gently wavy shape (all local rotations nonzero)
@@ -50,6 +54,7 @@
 #include "gravity/gravity.h"
 #include "hydrodynamics/morison.h"
 #include "model/configuration.h"
+#include "waves/wave_field.h"
 #include "model/model.h"
 #include "solver/banded_solver.h"
 #include "solver/jacobian_structure.h"
@@ -481,6 +486,34 @@ void morisonResidualCall(benchmark::State& state) {
   state.SetLabel(std::string(hydroLabel(crossing, tangent)) + (eight ? ", 8 at once" : ""));
 }
 
+void seaCall(benchmark::State& state) {
+  const bool kinematics = state.range(0) != 0;
+  pipelay::SpectrumDiscretisation d;
+  d.components = 100;
+  d.seed = 2019;
+  const pipelay::WaveField sea = pipelay::WaveField::irregular(
+      pipelay::WaterColumn(), pipelay::WaveSpectrum::piersonMoskowitz(3.0, 7.0), d, 110 * M_PI / 180);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> along(-200, 0), depth(-50, 2);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 64; ++i) points.emplace_back(along(random), 0.0, depth(random));
+  size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d& x = points[i % points.size()];
+    const double t = 100 + 0.1 * (i++ % 1800);  // the J-lay's 180 s
+    if (kinematics) {
+      pipelay::SurfacePoint surface;
+      pipelay::WaveKinematics k = sea.kinematicsBelowSurface(x, t, surface);
+      benchmark::DoNotOptimize(k);
+      benchmark::DoNotOptimize(surface);
+    } else {
+      pipelay::SurfacePoint surface = sea.surface(x.x(), x.y(), t);
+      benchmark::DoNotOptimize(surface);
+    }
+  }
+  state.SetLabel(kinematics ? "kinematics below the surface, with gradients" : "surface");
+}
+
 void elementArguments(benchmark::internal::Benchmark* b) {
   for (int implementation = 0; implementation < 2; ++implementation)
     for (int tangent : {1, 0}) b->Args({implementation, tangent});
@@ -514,6 +547,7 @@ BENCHMARK(elementBatchCall)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(buoyancyCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(morisonCall)->Apply(hydroArguments)->Unit(benchmark::kNanosecond);
 BENCHMARK(morisonResidualCall)->Apply(hydroBatchArguments)->Unit(benchmark::kNanosecond);
+BENCHMARK(seaCall)->Arg(1)->Arg(0)->Unit(benchmark::kNanosecond);
 BENCHMARK(assembly)->Apply(chainArguments)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(elementLoop)->Apply(chainAndImplementationArguments)->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
