@@ -59,7 +59,8 @@ const CrsMatrix& crsMatrixOf(const Thyra::LinearOpBase<double>& op) {
 // and U_i (column i+1), each possibly absent (zero). A = Lt Ut with
 //   Lt: diagonal S_i, below it L_i;   Ut: identity diagonal, above it C_i = S_i^-1 U_i;
 //   S_0 = D_0,  S_i = D_i - L_i C_{i-1}   (the Schur complements: block Gaussian elimination).
-// Each S_i is factored with partial pivoting after scaling its rows by the largest entry of the
+// Each S_i is factored (with its diagonal pivots in order, or partial pivoting where those would
+// take a multiplier above 8: eliminate) after scaling its rows by the largest entry of the
 // matrix row (S_i = R_i St_i; the scaling makes the pivot test below independent of units: the
 // rows of prescribed DOF are identity rows next to stiffness rows of 1e10). There is no pivoting
 // across blocks, so the accuracy depends on how the Schur complements grow: factor() refuses a

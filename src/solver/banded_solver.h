@@ -5,7 +5,8 @@
 // Two exact factorisations behind one name:
 //  - block-tridiagonal LU (6x6 blocks) when the matrix has the BlockGraph point layout and node i
 //    couples only to nodes i-1, i, i+1 (a single line ordered node by node): no pivoting across
-//    blocks, partial pivoting inside each diagonal block. Read in place from the CSR values, with
+//    blocks; inside each diagonal block the diagonal pivots in order, or partial pivoting where
+//    a multiplier would exceed 8 (threshold pivoting). Read in place from the CSR values, with
 //    far fewer flops and far less memory than the band LU, whose band (2 kl + ku + 1 = 34 rows per
 //    point column) is mostly fill-in workspace;
 //  - LAPACK band LU (dgbtrf/dgbtrs, partial pivoting over the whole band) for any other banded
