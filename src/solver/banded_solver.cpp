@@ -132,28 +132,32 @@ class BlockTridiagonalLu {
         scale = rowMaxima<decltype(n)::value>(rowValues(values, row), row.stride);
       });
       if (!((scale.array() > 0).all() && (scale.array() < kInfinity).all())) return false;
-      f.inverseScale = scale.cwiseInverse();
-      // [S_i | U_i] with S_i = D_i - L_i C_{i-1} (no U_i: zeros, carried along for nothing). D_i
-      // and U_i are neighbours in the CSR rows.
+      // [S_i | U_i | I] with S_i = D_i - L_i C_{i-1} (no U_i: zeros, carried along for nothing).
+      // D_i and U_i are neighbours in the CSR rows.
       Augmented a;
       if (f.hasC) {
-        a = AugmentedBlock(values + row.offset[1], Eigen::OuterStride<>(row.stride));
+        a.leftCols<12>() = CouplingBlock(values + row.offset[1], Eigen::OuterStride<>(row.stride));
       } else {
         a.leftCols<6>() = block(values, row, 1);
-        a.rightCols<6>().setZero();
+        a.middleCols<6>(6).setZero();
       }
+      a.rightCols<6>().setIdentity();
       if (hasL && factors_[i - 1].hasC)
         a.leftCols<6>().noalias() -= block(values, row, 0) * factors_[i - 1].c;
-      // R_i^-1 [S_i | U_i] = [St_i | R_i^-1 U_i]. Eliminating it factors St_i = P^T L U and
-      // leaves L^-1 P R_i^-1 U_i on the right; the back substitution with U then makes that
-      // C_i = S_i^-1 U_i = St_i^-1 (R_i^-1 U_i), six right-hand sides at once.
-      a = f.inverseScale.asDiagonal() * a;
-      if (!eliminate(a, f)) return false;
-      if (f.hasC) {
-        Eigen::Block<Augmented, 6, 6> C = a.rightCols<6>();
-        backSubstitute(f, C);
-        f.c = C;
-      }
+      // R_i^-1 [S_i | U_i | I] = [St_i | R_i^-1 U_i | R_i^-1]. Eliminating it factors
+      // St_i = P^T L U and leaves L^-1 P applied to the rest; the back substitution with U then
+      // makes that C_i = S_i^-1 U_i = St_i^-1 R_i^-1 U_i and S_i^-1 = St_i^-1 R_i^-1, twelve
+      // right-hand sides at once. The solves multiply by S_i^-1: one matrix-vector product
+      // instead of two triangular solves, whose chains of dependent steps made the solves slow
+      // (0.76 against 1.25 us for 21 nodes). Both are accurate to cond(S_i) times round-off, and
+      // every solution's componentwise backward error is checked either way (solveColumn).
+      a = scale.cwiseInverse().asDiagonal() * a;
+      BlockLu lu;
+      if (!eliminate(a, lu)) return false;
+      Eigen::Block<Augmented, 6, 12> right = a.rightCols<12>();
+      backSubstitute(lu, right);
+      if (f.hasC) f.c = a.middleCols<6>(6);
+      f.inverse = a.rightCols<6>();
     }
     return true;
   }
@@ -161,14 +165,11 @@ class BlockTridiagonalLu {
   // x <- A^-1 x, one column of 6 * nodes values.
   void solve(const double* values, double* x) const {
     const int nodes = static_cast<int>(rows_.size());
-    // Lt y = b:  y_i = S_i^-1 (b_i - L_i y_{i-1}),  S_i^-1 = St_i^-1 R_i^-1.
+    // Lt y = b:  y_i = S_i^-1 (b_i - L_i y_{i-1}).
     for (int i = 0; i < nodes; ++i) {
       Vector6d v = segment(x, i);
       if (rows_[i].offset[0] >= 0) v.noalias() -= block(values, rows_[i], 0) * segment(x, i - 1);
-      const NodeFactor& f = factors_[i];
-      v = f.inverseScale.cwiseProduct(v);
-      solveInPlace(f, v);
-      segment(x, i) = v;
+      segment(x, i).noalias() = factors_[i].inverse * v;
     }
     // Ut x = y:  x_i = y_i - C_i x_{i+1}.
     for (int i = nodes - 2; i >= 0; --i)
@@ -181,14 +182,12 @@ class BlockTridiagonalLu {
     for (int i = 1; i < nodes; ++i)
       if (factors_[i - 1].hasC)
         segment(x, i).noalias() -= factors_[i - 1].c.transpose() * segment(x, i - 1);
-    // Lt^T x = z:  x_i = S_i^-T (z_i - L_{i+1}^T x_{i+1}),  S_i^-T = R_i^-1 St_i^-T.
+    // Lt^T x = z:  x_i = S_i^-T (z_i - L_{i+1}^T x_{i+1}).
     for (int i = nodes - 1; i >= 0; --i) {
       Vector6d v = segment(x, i);
       if (i + 1 < nodes && rows_[i + 1].offset[0] >= 0)
         v.noalias() -= block(values, rows_[i + 1], 0).transpose() * segment(x, i + 1);
-      const NodeFactor& f = factors_[i];
-      solveTransposedInPlace(f, v);
-      segment(x, i) = f.inverseScale.cwiseProduct(v);
+      segment(x, i).noalias() = factors_[i].inverse.transpose() * v;
     }
   }
 
@@ -238,9 +237,11 @@ class BlockTridiagonalLu {
  private:
   using Matrix6d = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
   using Vector6d = Eigen::Matrix<double, 6, 1>;
-  // [S_i | U_i] side by side: a row of 12 is three AVX packets of 4 (a row of 6 needs 4 + 2).
-  using Augmented = Eigen::Matrix<double, 6, 12, Eigen::RowMajor>;
-  using AugmentedBlock = Eigen::Map<const Augmented, Eigen::Unaligned, Eigen::OuterStride<>>;
+  // [S_i | U_i | I] side by side: a row of 18 is two AVX-512 packets and a quarter (a row of 6
+  // needs a packet for six values).
+  using Augmented = Eigen::Matrix<double, 6, 18, Eigen::RowMajor>;
+  using CouplingBlock = Eigen::Map<const Eigen::Matrix<double, 6, 12, Eigen::RowMajor>,
+                                   Eigen::Unaligned, Eigen::OuterStride<>>;
   using ConstBlock = Eigen::Map<const Matrix6d, Eigen::Unaligned, Eigen::OuterStride<>>;
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
   // A pivot at this multiple of round-off, relative to the largest entry of its row of A, is
@@ -257,13 +258,14 @@ class BlockTridiagonalLu {
   };
   // Everything the solves need of node i, together in memory.
   struct NodeFactor {
-    Matrix6d lu;            // P St_i = L U: unit-lower L below the diagonal, U on and above
-    Vector6d inversePivot;  // 1 / U(k,k)
-    Vector6d inverseScale;  // R_i^-1
-    Matrix6d c;             // C_i = S_i^-1 U_i (when U_i exists)
-    int swap[6];            // elimination step k swapped rows k and swap[k] >= k
-    bool swapped = false;   // any row exchange at all (else the swaps are the identity)
+    Matrix6d inverse;  // S_i^-1
+    Matrix6d c;        // C_i = S_i^-1 U_i (when U_i exists)
     bool hasC = false;
+  };
+  // The LU factors of one scaled diagonal block St_i, while it is eliminated.
+  struct BlockLu {
+    Matrix6d u;             // P St_i = L U: U on and above the diagonal (L is applied, not kept)
+    Vector6d inversePivot;  // 1 / U(k,k)
   };
 
   static ConstBlock block(const double* values, const BlockRow& row, int which) {
@@ -286,47 +288,42 @@ class BlockTridiagonalLu {
       f(std::integral_constant<int, 6>());
   }
 
-  // LU with partial pivoting of the left half of a (pivots, swaps and multipliers into f), every
-  // row operation applied to the right half as well; false at a tiny pivot. Each elimination
-  // updates whole rows (three fixed-size packet operations, no loop over a shrinking column range:
-  // that scalar loop was a third of factor()). The columns left of the pivot then collect round-off
-  // residue instead of zeros; they are never read. The multipliers go straight to the strictly
-  // lower part of f.lu (a swap exchanges those computed so far), U to its upper part at the end.
-  // Columns from the pivot on get exactly the arithmetic of the textbook loop, and the right half
-  // that of the forward substitution L^-1 P.
-  static bool eliminate(Augmented& a, NodeFactor& f) {
+  // Gaussian elimination of the left block of a (its U and pivots into lu), every row operation
+  // applied to the right columns as well, which so become L^-1 P times themselves; false at a
+  // tiny pivot. Each elimination updates whole rows (fixed-size packet operations, no loop over a
+  // shrinking column range: that scalar loop was a third of factor()). The columns left of the
+  // pivot then collect round-off residue instead of zeros; they are never read. Columns from the
+  // pivot on get exactly the arithmetic of the textbook loop.
+  //
+  // First with the diagonal pivots in order, without searching for the largest (the diagonal
+  // blocks of a tangent scaled by rows are nearly symmetric and positive definite, where
+  // elimination needs no exchanges; the search, the exchanges and their branches were a third of
+  // factor()); then, where that meets a tiny pivot or a multiplier above kMaxMultiplier (which
+  // bounds the growth of the rows as threshold pivoting does), again with partial pivoting.
+  static bool eliminate(Augmented& a, BlockLu& lu) {
     const Augmented original = a;
-    if (eliminateInOrder(a, f)) return true;
+    if (eliminateInOrder(a, lu)) return true;
     a = original;
-    return eliminatePivoting(a, f);
+    return eliminatePivoting(a, lu);
   }
-  // The same elimination with the diagonal pivots, in order, without searching for the largest
-  // (the diagonal blocks of a tangent scaled by rows are nearly symmetric and positive definite,
-  // where Gaussian elimination needs no exchanges): false, to pivot after all, at a tiny pivot or
-  // at a multiplier above kMaxMultiplier, which bounds the growth of the rows as threshold
-  // pivoting does. The search, the exchanges and their branches were a third of factor().
-  static bool eliminateInOrder(Augmented& a, NodeFactor& f) {
+  static bool eliminateInOrder(Augmented& a, BlockLu& lu) {
     bool large = false;
     for (int k = 0; k < 6; ++k) {
-      f.swap[k] = k;
       const double pivot = a(k, k);
       if (!(std::abs(pivot) > kTinyPivot && std::abs(pivot) < kInfinity)) return false;
       const double inversePivot = 1.0 / pivot;
-      f.inversePivot[k] = inversePivot;
+      lu.inversePivot[k] = inversePivot;
       for (int r = k + 1; r < 6; ++r) {
         const double m = a(r, k) * inversePivot;
         large |= !(std::abs(m) <= kMaxMultiplier);
-        f.lu(r, k) = m;
         a.row(r) -= m * a.row(k);
       }
     }
     if (large) return false;
-    f.swapped = false;
-    f.lu.triangularView<Eigen::Upper>() = a.leftCols<6>();
+    lu.u.triangularView<Eigen::Upper>() = a.leftCols<6>();
     return true;
   }
-  static bool eliminatePivoting(Augmented& a, NodeFactor& f) {
-    f.swapped = true;
+  static bool eliminatePivoting(Augmented& a, BlockLu& lu) {
     for (int k = 0; k < 6; ++k) {
       int p = k;
       double largest = std::abs(a(k, k));
@@ -335,40 +332,23 @@ class BlockTridiagonalLu {
           largest = std::abs(a(r, k));
           p = r;
         }
-      f.swap[k] = p;
-      if (p != k) {
-        a.row(k).swap(a.row(p));
-        for (int j = 0; j < k; ++j) std::swap(f.lu(k, j), f.lu(p, j));
-      }
+      if (p != k) a.row(k).swap(a.row(p));
       const double pivot = a(k, k);
       if (!(std::abs(pivot) > kTinyPivot && std::abs(pivot) < kInfinity)) return false;
       const double inversePivot = 1.0 / pivot;
-      f.inversePivot[k] = inversePivot;
-      for (int r = k + 1; r < 6; ++r) {
-        const double m = a(r, k) * inversePivot;
-        f.lu(r, k) = m;
-        a.row(r) -= m * a.row(k);
-      }
+      lu.inversePivot[k] = inversePivot;
+      for (int r = k + 1; r < 6; ++r) a.row(r) -= (a(r, k) * inversePivot) * a.row(k);
     }
-    f.lu.triangularView<Eigen::Upper>() = a.leftCols<6>();
+    lu.u.triangularView<Eigen::Upper>() = a.leftCols<6>();
     return true;
   }
-  // X <- U^-1 X for 6 x N right-hand sides X (a Vector6d or a block of six columns).
+  // X <- U^-1 X for the 6 x N right-hand sides X.
   template <class Rhs>
-  static void backSubstitute(const NodeFactor& f, Rhs& x) {
+  static void backSubstitute(const BlockLu& lu, Rhs& x) {
     for (int r = 5; r >= 0; --r) {
-      for (int k = r + 1; k < 6; ++k) x.row(r) -= f.lu(r, k) * x.row(k);
-      x.row(r) *= f.inversePivot[r];
+      for (int k = r + 1; k < 6; ++k) x.row(r) -= lu.u(r, k) * x.row(k);
+      x.row(r) *= lu.inversePivot[r];
     }
-  }
-  // x <- St^-1 x = U^-1 L^-1 P x.
-  static void solveInPlace(const NodeFactor& f, Vector6d& x) {
-    if (f.swapped)
-      for (int k = 0; k < 6; ++k)
-        if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
-    for (int r = 1; r < 6; ++r)
-      for (int k = 0; k < r; ++k) x[r] -= f.lu(r, k) * x[k];
-    backSubstitute(f, x);
   }
   // The largest magnitude in each of the 6 point rows at v (N values each, row stride `stride`).
   template <int N>
@@ -407,19 +387,6 @@ class BlockTridiagonalLu {
       bound[a] += magnitude;
     }
   }
-  // x <- St^-T x:  St^T = U^T L^T P, so solve U^T, then L^T, then undo the swaps backwards.
-  static void solveTransposedInPlace(const NodeFactor& f, Vector6d& x) {
-    for (int r = 0; r < 6; ++r) {
-      for (int k = 0; k < r; ++k) x[r] -= f.lu(k, r) * x[k];
-      x[r] *= f.inversePivot[r];
-    }
-    for (int r = 4; r >= 0; --r)
-      for (int k = r + 1; k < 6; ++k) x[r] -= f.lu(k, r) * x[k];
-    if (f.swapped)
-      for (int k = 5; k >= 0; --k)
-        if (f.swap[k] != k) std::swap(x[k], x[f.swap[k]]);
-  }
-
   std::vector<BlockRow> rows_;
   std::vector<NodeFactor> factors_;
 };
