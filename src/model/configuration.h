@@ -29,6 +29,12 @@ Eigen::Matrix3d rotationMatrix(const Eigen::Vector3d& rotationVector);
 Eigen::Quaterniond rotationQuaternion(const Eigen::Vector3d& rotationVector);
 // Inverse of rotationQuaternion: rotation vector with angle in [0, pi].
 Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q);
+// out[i] = rotationVector(q[i] * from[i].inverse()) for i < count, to round-off (within 1e-15
+// rad of it), eight at a time: the rotation of every node from its reference at each solve's start
+// (StaticProblem::startDisplacement), where libm's atan2, one node at a time, cost 2 % of a J-lay
+// time step.
+void rotationVectorsBetween(int count, const Eigen::Quaterniond* q, const Eigen::Quaterniond* from,
+                            Eigen::Vector3d* out);
 // Tangent operator T(theta): the spin of exp(theta) under a change d theta is T(theta) d theta.
 Eigen::Matrix3d rotationTangent(const Eigen::Vector3d& rotationVector);
 // ~v, the cross-product matrix (~v x = v x x), of a 3-vector of any scalar (double, or Lanes for

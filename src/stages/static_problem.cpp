@@ -187,11 +187,19 @@ std::vector<double> StaticProblem::initialIncrement(const std::vector<double>* p
 }
 
 void StaticProblem::startDisplacement(double* owned) const {
-  for (int r = 0; r < map_.graph.ownedCount(); ++r) {
-    const int n = static_cast<int>(map_.graph.ownedNodes[r]);
+  // The owned nodes are one ascending run (BlockGraph): their rotations from the reference at once.
+  const int count = map_.graph.ownedCount();
+  if (count == 0) return;
+  const int first = static_cast<int>(map_.graph.ownedNodes[0]);
+  thread_local std::vector<Eigen::Vector3d> turned;
+  turned.resize(count);
+  rotationVectorsBetween(count, start_.rotation.data() + first,
+                         model_.referenceRotation.data() + first, turned.data());
+  for (int r = 0; r < count; ++r) {
+    const int n = first + r;
     Eigen::Map<Vector6d> d(owned + 6 * r);
     d.head<3>() = start_.position[n] - model_.referencePosition[n];
-    d.tail<3>() = rotationVector(start_.rotation[n] * model_.referenceRotation[n].inverse());
+    d.tail<3>() = turned[r];
   }
 }
 
