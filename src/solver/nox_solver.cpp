@@ -910,6 +910,7 @@ struct NewtonSolver::Impl {
   RCP<ProblemModel> model;
   RCP<const Thyra::LinearOpWithSolveFactoryBase<double>> lowsFactory;
   double linearSeconds = 0;
+  std::vector<double> start;  // solve()'s initial iterate, for the backtracking retry
   RCP<TimedGroup> group;
   RCP<Thyra::VectorBase<double>> xInit;
   RCP<Thyra::VectorBase<double>> startDisplacement;  // d0 of the relative-update test
@@ -1007,11 +1008,13 @@ struct NewtonSolver::Impl {
     auto v = t->getLocalViewHost(Tpetra::Access::OverwriteAll);
     std::memcpy(v.data(), x.data(), x.size() * sizeof(double));
   }
-  std::vector<double> solutionOf(const NOX::Solver::Generic& solver) const {
-    const auto& nx = dynamic_cast<const NOX::Thyra::Vector&>(solver.getSolutionGroup().getX());
-    auto t = Converter::getConstTpetraVector(Teuchos::rcpFromRef(nx.getThyraVector()));
-    auto v = t->getLocalViewHost(Tpetra::Access::ReadOnly);
-    return std::vector<double>(v.data(), v.data() + v.extent(0));
+  // The solver's final iterate into x when every value is finite (x unchanged otherwise).
+  static bool copyFiniteSolution(const NOX::Solver::Generic& solver, std::vector<double>& x) {
+    const OwnedValues v = ownedValues(solver.getSolutionGroup().getX());
+    for (size_t i = 0; i < v.size; ++i)
+      if (!std::isfinite(v.data[i])) return false;
+    x.assign(v.data, v.data + v.size);
+    return true;
   }
 
   // One NOX run from x0; returns an empty string on convergence, else why it failed.
@@ -1067,9 +1070,7 @@ struct NewtonSolver::Impl {
     }
     // The final iterate replaces x when it is finite (also after a failure: it is what NOX ended
     // with); a non-finite one never leaves this function.
-    std::vector<double> result = sawInitial ? solutionOf(solver) : x;
-    const bool finite = allFinite(result);
-    if (finite) x.swap(result);
+    const bool finite = sawInitial ? copyFiniteSolution(solver, x) : allFinite(x);
     if (!failure.empty()) return failure + "; " + norms();
     if (!finite) return "non-finite iterate after convergence; " + norms();
     return {};
@@ -1104,7 +1105,8 @@ SolveReport NewtonSolver::solve(std::vector<double>& x) {
   }
   report.initialResidualNorm = 0;
 
-  const std::vector<double> x0 = x;
+  std::vector<double>& x0 = m.start;  // kept from solve to solve: no allocation per time step
+  x0 = x;
   std::string failure = m.run(*m.fullStep, x, report, /*fused=*/true);
   // Retry once from the initial iterate with a backtracking line search.
   if (!failure.empty() && !m.backtrack.is_null()) {
