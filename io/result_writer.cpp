@@ -369,8 +369,19 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
   checkFrame(model, configuration, elementResults, reactions);
   model_ = &model;
   // One copy of the state, for the frame's job and for the CSV files at the end.
-  last_ = std::make_shared<const Frame>(Frame{configuration, elementResults, reactions});
+  std::shared_ptr<Frame> frame;
+  for (const std::shared_ptr<Frame>& f : framePool_)
+    if (f->written.load(std::memory_order_acquire)) {  // its job's reads happened before this
+      frame = f;
+      break;
+    }
+  if (!frame) frame = framePool_.emplace_back(std::make_shared<Frame>());
+  frame->configuration = configuration;
+  frame->elements = elementResults;
+  frame->reactions = reactions;
+  last_ = frame;
   if (!spec_.vtk) return;
+  frame->written.store(false, std::memory_order_relaxed);  // the job's hand-over publishes it
 
   char name[48];
   std::snprintf(name, sizeof(name), "step_%04d.vtu", static_cast<int>(frames_.size()) + 1);
@@ -381,6 +392,7 @@ void StageWriter::writeFrame(double loadFactor, const Model& model, const Config
   background_.submit([path, &model, frame = last_] {
     writeFileAtomically(path,
                         vtuText(model, frame->configuration, frame->elements, frame->reactions));
+    frame->written.store(true, std::memory_order_release);
   });
   frames_.emplace_back(loadFactor, relative);
 }

@@ -6,6 +6,7 @@
 //   frames/step_NNNN.vtu + <stage>.pvd   every converged step, for ParaView
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -97,8 +98,15 @@ class StageWriter {
     Configuration configuration;
     ElementResults elements;
     std::vector<Vector6d> reactions;
+    // Cleared while the frame's job writes it, set (release) when it is done: the frame may then
+    // take another state.
+    std::atomic<bool> written{true};
   };
-  std::shared_ptr<const Frame> last_;  // shared with its frame's job
+  std::shared_ptr<Frame> last_;  // shared with its frame's job
+  // Frames for reuse: one whose job is done takes the next state into the storage its vectors
+  // and strings already have (a frame of the 20-element J-lay had made some 25 allocations); a
+  // new one only while every other is still being written.
+  std::vector<std::shared_ptr<Frame>> framePool_;
   BackgroundWriter background_;  // last: its jobs finish before the members above go
 };
 
