@@ -174,7 +174,6 @@ class SummaryLines {
     line.value = value;
   }
   size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
   const SummaryLine& operator[](size_t i) const { return lines_[i]; }
   const SummaryLine* begin() const { return lines_.data(); }
   const SummaryLine* end() const { return lines_.data() + size_; }

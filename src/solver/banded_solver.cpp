@@ -297,8 +297,8 @@ class BlockTridiagonalLu {
   //
   // First with the diagonal pivots in order, without searching for the largest (the diagonal
   // blocks of a tangent scaled by rows are nearly symmetric and positive definite, where
-  // elimination needs no exchanges; the search, the exchanges and their branches were a third of
-  // factor()); then, where that meets a tiny pivot or a multiplier above kMaxMultiplier (which
+  // elimination needs no exchanges; the search, the exchanges and their branches were an eighth
+  // of factor()); then, where that meets a tiny pivot or a multiplier above kMaxMultiplier (which
   // bounds the growth of the rows as threshold pivoting does), again with partial pivoting.
   static bool eliminate(Augmented& a, BlockLu& lu) {
     const Augmented original = a;

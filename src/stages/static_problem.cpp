@@ -191,7 +191,7 @@ void StaticProblem::startDisplacement(double* owned) const {
   const int count = map_.graph.ownedCount();
   if (count == 0) return;
   const int first = static_cast<int>(map_.graph.ownedNodes[0]);
-  thread_local std::vector<Eigen::Vector3d> turned;
+  std::vector<Eigen::Vector3d>& turned = startRotations_;
   turned.resize(count);
   rotationVectorsBetween(count, start_.rotation.data() + first,
                          model_.referenceRotation.data() + first, turned.data());

@@ -218,6 +218,7 @@ class StaticProblem : public NonlinearProblem {
   std::vector<NodalConstraint> constraints_;
   std::vector<NodalLoad> loads_;
   std::vector<Eigen::Matrix3d> rotationTangent_;  // per overlap node
+  mutable std::vector<Eigen::Vector3d> startRotations_;  // startDisplacement's, per owned node
   // The active elements (BeamElement::active): this rank's, and all of them (results, commits and
   // summaries see the whole model).
   std::vector<int> localElements_, allElements_;
