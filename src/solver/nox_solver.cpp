@@ -140,14 +140,13 @@ double squaredCombination(const double* const* v, const double* c, size_t n) {
 // the convergence measures need a few such norms per iteration, and NOX's vector updates and norms
 // cost a Thyra round trip each (a tenth of a 20-element time step's instructions went there).
 // Its bits may differ from Tpetra's own norm2 (one sum in index order) in the last place.
-double combinationNorm(std::initializer_list<std::pair<double, const NOX::Abstract::Vector*>> terms) {
+double combinationNorm(std::initializer_list<std::pair<double, OwnedValues>> terms) {
   constexpr size_t kMaxTerms = 3;
   const double* values[kMaxTerms] = {};
   double scale[kMaxTerms] = {};
   size_t count = 0, n = 0;
-  for (const auto& [c, v] : terms) {
+  for (const auto& [c, owned] : terms) {
     if (count == kMaxTerms) throw std::logic_error("pipelay::combinationNorm: at most 3 terms");
-    const OwnedValues owned = ownedValues(*v);
     values[count] = owned.data;
     n = owned.size;
     scale[count++] = c;
@@ -383,6 +382,28 @@ class TimedGroup : public NOX::Thyra::Group {
         start_(std::move(start)),
         reusedStep_(Teuchos::rcp_dynamic_cast<NOX::Thyra::Vector>(x0.clone(NOX::ShapeCopy))) {}
 
+  // The owned values of v: for this group's own vectors (x, F, the Newton step, the reused step,
+  // the start displacement) looked up once and kept, with a reference that keeps the vector
+  // alive (a host Tpetra vector keeps its storage for its lifetime); for any other vector, looked
+  // up now. Each lookup goes through Thyra and makes a Kokkos view (reference counts, ~40 ns),
+  // and a Newton iteration made some fifteen of them (kept: 1.5-2 % off a J-lay time step).
+  OwnedValues values(const NOX::Abstract::Vector& v) const {
+    for (int i = 0; i < cached_; ++i)
+      if (cache_[i].vector.get() == &v) return cache_[i].values;
+    const OwnedValues found = ownedValues(v);
+    const RCP<const NOX::Abstract::Vector> own[] = {x_vec_, f_vec_, newton_vec_, reusedStep_,
+                                                    start_};
+    for (const RCP<const NOX::Abstract::Vector>& vector : own)
+      if (vector.get() == &v && cached_ < kCached) cache_[cached_++] = {vector, found};
+    return found;
+  }
+  double* data(NOX::Thyra::Vector& v) { return const_cast<double*>(values(v).data); }
+  // values(v) through v's own group when that is a TimedGroup.
+  static OwnedValues valuesIn(const NOX::Abstract::Group& group, const NOX::Abstract::Vector& v) {
+    const auto* timed = solver_detail::castTo<const TimedGroup>(&group);
+    return timed ? timed->values(v) : ownedValues(v);
+  }
+
   // Modified Newton or not for the solve to come, which starts with a new tangent either way.
   void startSolve(bool modified) {
     modified_ = modified;
@@ -413,7 +434,7 @@ class TimedGroup : public NOX::Thyra::Group {
     if (v == nullptr || !right_weight_vec_.is_null()) return NOX::Thyra::Group::setX(y);
     resetIsValidFlags();
     normFKnown_ = false;
-    copyValues(*v, *x_vec_);
+    copyValues(values(*v), *x_vec_);
   }
   using NOX::Thyra::Group::setX;
   // Whether the step into the current iterate solved with a tangent evaluated for it.
@@ -421,7 +442,7 @@ class TimedGroup : public NOX::Thyra::Group {
 
   NOX::Abstract::Group::ReturnType computeNewton(Teuchos::ParameterList& p) override {
     if (takeReusedStep_) {  // the step computeF found, taken as the Newton direction
-      copyValues(*reusedStep_, *newton_vec_);
+      copyValues(values(*reusedStep_), *newton_vec_);
       is_valid_newton_dir_ = true;
       lastStepNorm_ = reusedNorm_;
       lastStepNewTangent_ = false;
@@ -436,7 +457,7 @@ class TimedGroup : public NOX::Thyra::Group {
     // Newton solves), only not reuse its factors.
     lastStepNewTangent_ = true;
     const NOX::Abstract::Vector& dx = getNewton();
-    lastStepNorm_ = combinationNorm({{1.0, &dx}});
+    lastStepNorm_ = combinationNorm({{1.0, values(dx)}});
     if (status == NOX::Abstract::Group::Ok) {
       factored_ = true;
       factoredAt_ = problemModel_->jacobianWrites();
@@ -456,9 +477,9 @@ class TimedGroup : public NOX::Thyra::Group {
     reusedStepHere_ = takeReusedStep_ = false;
     if (!right_weight_vec_.is_null()) return NOX::Thyra::Group::computeX(grp, d, step);
     resetIsValidFlags();
-    const OwnedValues base = ownedValues(grp.getX());
-    const double* direction = ownedValues(d).data;
-    double* x = ownedValues(*x_vec_);
+    const OwnedValues base = valuesIn(grp, grp.getX());
+    const double* direction = values(d).data;
+    double* x = data(*x_vec_);
     for (size_t i = 0; i < base.size; ++i) x[i] = base.data[i] + step * direction[i];
   }
   // |F| is asked for some five times per evaluation (status tests, line search): computed once per
@@ -467,7 +488,7 @@ class TimedGroup : public NOX::Thyra::Group {
   double getNormF() const override {
     if (!isF()) return NOX::Thyra::Group::getNormF();  // NOX's error for a stale F
     if (!normFKnown_) {
-      normF_ = combinationNorm({{1.0, f_vec_.get()}});
+      normF_ = combinationNorm({{1.0, values(*f_vec_)}});
       normFKnown_ = true;
     }
     return normF_;
@@ -480,7 +501,7 @@ class TimedGroup : public NOX::Thyra::Group {
     normFKnown_ = false;
     const bool reuse = modified_ && factored_ && problemModel_->jacobianWrites() == factoredAt_;
     if (reuse) problemModel_->residualOnlyNext();
-    problemModel_->evaluateResidual(tpetraOf(*x_vec_), ownedValues(*f_vec_));
+    problemModel_->evaluateResidual(tpetraOf(*x_vec_), data(*f_vec_));
     is_valid_f_ = true;
     if (reuse) computeReusedStep();
     return NOX::Abstract::Group::Ok;
@@ -514,14 +535,14 @@ class TimedGroup : public NOX::Thyra::Group {
     if (timed == nullptr || !right_weight_vec_.is_null() || !timed->right_weight_vec_.is_null())
       return NOX::Thyra::Group::operator=(source);
     const TimedGroup& g = *timed;
-    copyValues(*g.x_vec_, *x_vec_);
+    copyValues(g.values(*g.x_vec_), *x_vec_);
     is_valid_f_ = g.is_valid_f_;
     is_valid_jacobian_ = g.is_valid_jacobian_;
     is_valid_newton_dir_ = g.is_valid_newton_dir_;
     is_valid_gradient_dir_ = g.is_valid_gradient_dir_;
     is_valid_lows_ = g.is_valid_lows_;
     if (isF()) {
-      copyValues(*g.f_vec_, *f_vec_);
+      copyValues(g.values(*g.f_vec_), *f_vec_);
       normF_ = g.normF_;
       normFKnown_ = g.normFKnown_;
     }
@@ -531,7 +552,7 @@ class TimedGroup : public NOX::Thyra::Group {
     losb_ = g.losb_;
     prec_factory_ = g.prec_factory_;
     prec_ = g.prec_;
-    if (isNewton()) copyValues(*g.newton_vec_, *newton_vec_);
+    if (isNewton()) copyValues(g.values(*g.newton_vec_), *newton_vec_);
     if (isGradient()) *gradient_vec_ = *g.gradient_vec_;
     if (!g.weight_vec_.is_null()) weight_vec_ = g.weight_vec_;
     if (isJacobian()) shared_jacobian_->getObject(this);  // the ownership moves with a valid one
@@ -544,13 +565,13 @@ class TimedGroup : public NOX::Thyra::Group {
   }
 
  private:
-  static void copyValues(const NOX::Thyra::Vector& from, NOX::Thyra::Vector& to) {
-    const OwnedValues source = ownedValues(static_cast<const NOX::Abstract::Vector&>(from));
-    std::copy(source.data, source.data + source.size, ownedValues(to));
+  void copyValues(const OwnedValues& from, NOX::Thyra::Vector& to) {
+    std::copy(from.data, from.data + from.size, data(to));
   }
   // epsilon = |dx| / |d0 + x + dx| of a step dx from the current iterate (|dx| = dxNorm).
   double relativeUpdate(double dxNorm, const NOX::Abstract::Vector& dx) const {
-    const double total = combinationNorm({{1.0, &getX()}, {1.0, &dx}, {1.0, start_.get()}});
+    const double total =
+        combinationNorm({{1.0, values(getX())}, {1.0, values(dx)}, {1.0, values(*start_)}});
     return total > 1e-30 ? dxNorm / total : dxNorm;
   }
   // NOX::Thyra::Group::computeNewton for a group without scaling vectors, without its layers (its
@@ -559,8 +580,8 @@ class TimedGroup : public NOX::Thyra::Group {
   // criteria and the same record of the linear solve.
   NOX::Abstract::Group::ReturnType newtonStep(Teuchos::ParameterList& p) {
     factorJacobian();
-    const size_t n = ownedValues(static_cast<const NOX::Abstract::Vector&>(*newton_vec_)).size;
-    double* dx = ownedValues(*newton_vec_);
+    const size_t n = values(*newton_vec_).size;
+    double* dx = data(*newton_vec_);
     std::fill(dx, dx + n, 0.0);
     ::Thyra::SolveCriteria<double> criteria;
     criteria.requestedTol = p.get("Tolerance", 1.0e-6);
@@ -577,7 +598,7 @@ class TimedGroup : public NOX::Thyra::Group {
                  output.get("Cumulative Iteration Count", 0) + iterations);
       last_linear_solve_num_iters_ = iterations;
     }
-    dx = ownedValues(*newton_vec_);
+    dx = data(*newton_vec_);
     for (size_t i = 0; i < n; ++i) dx[i] = -dx[i];
     last_linear_solve_achieved_tol_ = status.achievedTol;
     last_linear_solve_status_ = status.solveStatus == ::Thyra::SOLVE_STATUS_CONVERGED
@@ -606,8 +627,8 @@ class TimedGroup : public NOX::Thyra::Group {
   // next iteration takes it. The factors are those of W's values (nothing wrote W since), so the
   // linear solver's own solve applies them.
   void computeReusedStep() {
-    const size_t n = ownedValues(static_cast<const NOX::Abstract::Vector&>(*reusedStep_)).size;
-    double* step = ownedValues(*reusedStep_);
+    const size_t n = values(*reusedStep_).size;
+    double* step = data(*reusedStep_);
     // An iterative solver starts from X: from zero, as NOX's own Newton solves do (from the last
     // step, a run would depend on its history, and a restart would not repeat it).
     std::fill(step, step + n, 0.0);
@@ -627,7 +648,7 @@ class TimedGroup : public NOX::Thyra::Group {
       return;
     }
     for (size_t i = 0; i < n; ++i) step[i] = -step[i];
-    reusedNorm_ = combinationNorm({{1.0, reusedStep_.get()}});
+    reusedNorm_ = combinationNorm({{1.0, values(*reusedStep_)}});
     reusedEpsilon_ = relativeUpdate(reusedNorm_, *reusedStep_);
     reusedStepHere_ = true;
     takeReusedStep_ = std::isfinite(reusedNorm_) && reusedNorm_ <= kMaxContraction * lastStepNorm_;
@@ -648,6 +669,14 @@ class TimedGroup : public NOX::Thyra::Group {
   bool lastStepNewTangent_ = true;
   RCP<NOX::Thyra::Vector> reusedStep_;
   RCP<const ::Thyra::LinearOpSourceBase<double>> wSource_;  // factorJacobian's
+  // values()' own vectors found so far (at most these five).
+  struct Cached {
+    RCP<const NOX::Abstract::Vector> vector;
+    OwnedValues values;
+  };
+  static constexpr int kCached = 5;
+  mutable Cached cache_[kCached];
+  mutable int cached_ = 0;
   double reusedNorm_ = 0, reusedEpsilon_ = 0;
   bool reusedStepHere_ = false, takeReusedStep_ = false;
 };
@@ -668,7 +697,7 @@ class InPlaceNewtonDirection : public NOX::Direction::Generic {
     if (soln.computeJacobian() != NOX::Abstract::Group::Ok)
       throw std::runtime_error("NOX::Direction::Newton::compute - Unable to compute Jacobian");
     soln.computeNewton(linearSolver_);  // a failed linear solve's step is taken all the same
-    const OwnedValues step = ownedValues(soln.getNewton());
+    const OwnedValues step = TimedGroup::valuesIn(soln, soln.getNewton());
     std::copy(step.data, step.data + step.size,
               ownedValues(solver_detail::castTo<NOX::Thyra::Vector>(dir)));
     return true;
@@ -702,10 +731,12 @@ class RelativeUpdateTest : public NOX::StatusTest::Generic {
       epsilon_ = std::numeric_limits<double>::quiet_NaN();
       return status_ = NOX::StatusTest::Unconverged;
     }
-    const NOX::Abstract::Vector& x = solver.getSolutionGroup().getX();
-    const NOX::Abstract::Vector& xOld = solver.getPreviousSolutionGroup().getX();
-    const double dx = combinationNorm({{1.0, &x}, {-1.0, &xOld}});
-    const double xn = combinationNorm({{1.0, &x}, {1.0, start_.get()}});
+    const NOX::Abstract::Group& group = solver.getSolutionGroup();
+    const OwnedValues x = TimedGroup::valuesIn(group, group.getX());
+    const NOX::Abstract::Group& old = solver.getPreviousSolutionGroup();
+    const OwnedValues xOld = TimedGroup::valuesIn(old, old.getX());
+    const double dx = combinationNorm({{1.0, x}, {-1.0, xOld}});
+    const double xn = combinationNorm({{1.0, x}, {1.0, TimedGroup::valuesIn(group, *start_)}});
     epsilon_ = xn > 1e-30 ? dx / xn : dx;
     status_ = (std::isfinite(epsilon_) && epsilon_ <= tolerance_) ? NOX::StatusTest::Converged
                                                                  : NOX::StatusTest::Unconverged;
@@ -1010,7 +1041,8 @@ struct NewtonSolver::Impl {
   }
   // The solver's final iterate into x when every value is finite (x unchanged otherwise).
   static bool copyFiniteSolution(const NOX::Solver::Generic& solver, std::vector<double>& x) {
-    const OwnedValues v = ownedValues(solver.getSolutionGroup().getX());
+    const NOX::Abstract::Group& group = solver.getSolutionGroup();
+    const OwnedValues v = TimedGroup::valuesIn(group, group.getX());
     for (size_t i = 0; i < v.size; ++i)
       if (!std::isfinite(v.data[i])) return false;
     x.assign(v.data, v.data + v.size);
