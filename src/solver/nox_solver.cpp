@@ -391,10 +391,15 @@ class TimedGroup : public NOX::Thyra::Group {
     for (int i = 0; i < cached_; ++i)
       if (cache_[i].vector.get() == &v) return cache_[i].values;
     const OwnedValues found = ownedValues(v);
-    const RCP<const NOX::Abstract::Vector> own[] = {x_vec_, f_vec_, newton_vec_, reusedStep_,
-                                                    start_};
-    for (const RCP<const NOX::Abstract::Vector>& vector : own)
-      if (vector.get() == &v && cached_ < kCached) cache_[cached_++] = {vector, found};
+    const auto keep = [&](const RCP<const NOX::Abstract::Vector>& vector) {
+      cache_[cached_++] = {vector, found};
+    };
+    if (cached_ == kCached) return found;
+    if (&v == x_vec_.get()) keep(x_vec_);
+    else if (&v == f_vec_.get()) keep(f_vec_);
+    else if (&v == newton_vec_.get()) keep(newton_vec_);
+    else if (&v == reusedStep_.get()) keep(reusedStep_);
+    else if (&v == start_.get()) keep(start_);
     return found;
   }
   double* data(NOX::Thyra::Vector& v) { return const_cast<double*>(values(v).data); }
