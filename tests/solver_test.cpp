@@ -547,9 +547,9 @@ double columnRelativeError(const Eigen::MatrixXd& X, const Eigen::MatrixXd& R) {
 // 1e-16 to 2e-15 (cond_2(A) = 1.1 to 1.4; the band LU, pivoting on unscaled rows, is the 2e-15 on
 // the scaled matrix). A wrong solve (sign, transpose, pivot order, a missing block) errs by O(1).
 //
-// With "auto" the block LU must have answered, both times: every block-LU solution whose backward
-// error stays above 1e-12 after refinement is silently replaced by the band LU's, so without this
-// check a broken block-LU transposed solve would pass on the fallback's answer.
+// With "auto" the block LU must have answered, both times: a checked block-LU solution whose
+// backward error stays above 1e-12 after refinement is silently replaced by the band LU's, so
+// without this check a broken block LU could pass on the fallback's answer.
 void checkSolvesWithTranspose(const std::string& method, const Eigen::MatrixXd& A,
                               const Eigen::VectorXd& rowScale, std::mt19937& rng) {
   const int n = static_cast<int>(A.rows());
@@ -630,6 +630,41 @@ TEST(SolverLayer, BandedSolverExchangesRowsInsideBlocksWhoseDiagonalIsSmall) {
       for (int a = 0; a < 6; ++a) reversed.row(6 * r + a) = A.row(6 * r + 5 - a);
     checkSolvesWithTranspose("auto", reversed, Eigen::VectorXd::Ones(6 * nodes), rng);
   }
+}
+
+// Only the first solve after a factorisation has its backward error checked (banded_solver.cpp,
+// kMaxBackwardError): a new factorisation must be checked again. The same solver first factors a
+// well-conditioned chain (its second solve goes unchecked), then [[e I, I], [I, I]] with e = 1e-13:
+// cond_2 = 2.6, but without pivoting across blocks S_1 = I - I / e grows to 1e13, and the block
+// LU's solution x_0 = b_0 / e - x_1 / e errs by ~1e-3 (1e13 times round-off). Checked, its
+// backward error (~1e-3 in the second block row) sends it to refinement, whose correction comes
+// out accurate (its right-hand side is small where the growth is), and the solution errs by ~1e-16
+// as the dense reference (full pivoting) does: tolerance 1e-12, as above. Unchecked, it would be
+// off by the 1e-3. (Measured: the test fails when initialize keeps the previous factors' flag, and
+// when a refined solution lets the next solve go unchecked.)
+TEST(SolverLayer, BandedSolverChecksTheFirstSolveOfEveryFactorisation) {
+  std::mt19937 rng(43);
+  const auto factory = solver_detail::makeBandedLowsFactory();
+  const BlockGraph graph = chainGraph(2);
+  const Eigen::MatrixXd stable = randomChainMatrix(2, rng);
+  const auto lows = Thyra::linearOpWithSolve(*factory, crsOperator(graph, stable));
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd B(12, 1);
+  for (int i = 0; i < 12; ++i) B(i, 0) = u(rng);
+  for (int solve = 0; solve < 2; ++solve)
+    EXPECT_LT(columnRelativeError(thyraSolve(*lows, Thyra::NOTRANS, B), stable.fullPivLu().solve(B)),
+              1e-12);
+  ASSERT_NE(lows->description().find("block-tridiagonal LU"), std::string::npos);
+
+  Eigen::MatrixXd growing = Eigen::MatrixXd::Identity(12, 12);
+  growing.topLeftCorner(6, 6) *= 1e-13;
+  growing.topRightCorner(6, 6).setIdentity();
+  growing.bottomLeftCorner(6, 6).setIdentity();
+  Thyra::initializeOp(*factory, crsOperator(graph, growing), lows.ptr());
+  // Factors that needed refinement need it at every solve: the second is checked too.
+  for (int solve = 0; solve < 2; ++solve, B = -2 * B.reverse().eval())
+    EXPECT_LT(columnRelativeError(thyraSolve(*lows, Thyra::NOTRANS, B), growing.fullPivLu().solve(B)),
+              1e-12) << "solve " << solve;
 }
 
 }  // namespace

@@ -65,7 +65,8 @@ const CrsMatrix& crsMatrixOf(const Thyra::LinearOpBase<double>& op) {
 // rows of prescribed DOF are identity rows next to stiffness rows of 1e10). There is no pivoting
 // across blocks, so the accuracy depends on how the Schur complements grow: factor() refuses a
 // pivot at round-off level of its row, and the caller checks the componentwise backward error of
-// every solution (refining it, else falling back to the band LU).
+// the first solution with each factorisation (refining it, else falling back to the band LU; see
+// kMaxBackwardError for why the first).
 //
 // The blocks are read in place from the CSR values in the BlockGraph layout (nonlinear_problem.h):
 // the 6 point rows of node i are consecutive and each has the same 6 n_i entries, n_i whole 6x6
@@ -150,7 +151,7 @@ class BlockTridiagonalLu {
       // right-hand sides at once. The solves multiply by S_i^-1: one matrix-vector product
       // instead of two triangular solves, whose chains of dependent steps made the solves slow
       // (0.76 against 1.25 us for 21 nodes). Both are accurate to cond(S_i) times round-off, and
-      // every solution's componentwise backward error is checked either way (solveColumn).
+      // the solutions' componentwise backward error is checked either way (solveColumn).
       a = scale.cwiseInverse().asDiagonal() * a;
       BlockLu lu;
       if (!eliminate(a, lu)) return false;
@@ -422,6 +423,7 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     // The values array stays put until the next initialize (the contract above): look it up once.
     values_ = matrix.getLocalMatrixHost().values.data();
     useBlockLu_ = blockLu_.usable() && blockLu_.factor(values_);
+    factorsChecked_ = false;
     if (!useBlockLu_) factorBand();
   }
 
@@ -476,6 +478,12 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   // relative to themselves. The hanging-riser Jacobians of element_benchmark give 3e-16 to 2e-15
   // (20 to 10^5 elements); block growth (no pivoting across blocks) on wild, diverging iterates
   // gave 1e-10 to 1e-4 before refinement.
+  // The first solve after each factorisation is checked; once one has passed without refinement,
+  // later solves with the same factors (modified Newton's reused tangent, 1.4 per J-lay time step)
+  // are not, as their backward error is bounded by the same factors' growth, |L||U| against |A|,
+  // which that solve has shown to be small. A later solve that were still inaccurate could not
+  // make Newton accept a wrong state: convergence also needs the residual, evaluated exactly, within
+  // its tolerance; it would only cost iterations. (Checking each solve was 1.6 % of the step.)
   static constexpr double kMaxBackwardError = 1e-12;
   // Steps of iterative refinement with the block factors before falling back to the band LU. One
   // step in the working precision recovers the accuracy that moderate growth lost (Skeel 1980);
@@ -548,10 +556,14 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
     };
     if (x != b) std::copy(b, b + n_, x);
     solve(x);
+    if (factorsChecked_) return true;
     double* r = residual_.data();
     for (int step = 0;; ++step) {
       const double omega = blockLu_.residual(values_, b, x, transposed, r);
-      if (omega <= kMaxBackwardError) return true;
+      if (omega <= kMaxBackwardError) {
+        factorsChecked_ = step == 0;  // factors that needed refinement need it every time
+        return true;
+      }
       if (step == kMaxRefinements || !(omega < 1)) return false;  // omega >= 1: no solution
       solve(r);  // x <- x + A^-1 (b - A x)
       for (int k = 0; k < n_; ++k) x[k] += r[k];
@@ -629,6 +641,9 @@ class BandedLows : public Thyra::LinearOpWithSolveBase<double> {
   int n_ = 0;
   BlockTridiagonalLu blockLu_;
   mutable std::vector<double> residual_;  // scratch of the block-LU solution check
+  // Whether a solution with the current block factors has passed that check unrefined: then the
+  // later solves with them are not checked (see kMaxBackwardError).
+  mutable bool factorsChecked_ = false;
   // Which factorisation holds the current matrix. Mutable: a solve may switch to the band LU.
   mutable bool useBlockLu_ = false;
   // Band LU, set up lazily (for a chain it is never needed).
