@@ -3,6 +3,8 @@
 #include <chrono>
 #include <utility>
 
+#include "timing/cpu_placement.h"
+
 namespace pipelay {
 
 BackgroundWriter::~BackgroundWriter() {
@@ -55,6 +57,7 @@ void BackgroundWriter::rethrowError() {
 }
 
 void BackgroundWriter::run() {
+  placeBackgroundThread();  // not only on the solver's CPU, whose pin it inherits
   std::unique_lock<std::mutex> lock(mutex_);
   const auto ready = [this] { return stop_ || !jobs_.empty(); };
   auto lastJob = std::chrono::steady_clock::now();

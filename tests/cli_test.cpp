@@ -94,16 +94,41 @@ TEST(Cli, RefusesToOverwriteResultsWithoutFlag) {
                 out.string()).status, 0);
 }
 
-// The summary without its "time ..." lines (wall times differ from run to run) and its folder.
+// The summary without its "time ..." lines (wall times differ from run to run), its folder and
+// where its solver ran ("cpu: ...").
 std::string figures(const std::string& output) {
   std::string out, line;
   for (char c : output) {
     line += c;
     if (c != '\n') continue;
-    if (line.rfind("time ", 0) != 0 && line.rfind("results: ", 0) != 0) out += line;
+    if (line.rfind("time ", 0) != 0 && line.rfind("results: ", 0) != 0 && line.rfind("cpu: ", 0) != 0)
+      out += line;
     line.clear();
   }
   return out;
+}
+
+// --cpu: a bad request is refused before anything runs; each placement says where the solver
+// went (or why it was not pinned) and gives the same results, to the last printed digit.
+TEST(Cli, CpuPlacesTheSolverAndTheResultsStayTheSame) {
+  for (const char* bad : {"fast", "1x", "-2"}) {
+    const Result r = run(kBinary + " --cpu " + bad + " " + scene("hanging_pipe_catenary.yaml"));
+    EXPECT_EQ(r.status, 1) << bad;
+    EXPECT_NE(r.output.find("--cpu needs auto, any or a CPU number"), std::string::npos) << r.output;
+  }
+  std::string summary[3];
+  const char* requests[3] = {"auto", "any", "0"};
+  const char* says[3] = {"cpu: ", "cpu: not pinned (--cpu any)", "cpu: solver on CPU 0"};
+  for (int i = 0; i < 3; ++i) {
+    const fs::path out = freshFolder(std::string("cpu_") + requests[i]);
+    const Result r = run(kBinary + " --cpu " + requests[i] + " " +
+                         scene("hanging_pipe_catenary.yaml") + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.rfind(says[i], 0), 0u) << r.output.substr(0, 200);
+    summary[i] = figures(r.output);
+  }
+  EXPECT_EQ(summary[0], summary[1]);
+  EXPECT_EQ(summary[0], summary[2]);
 }
 
 TEST(Cli, CoresChoosesOneOrTwoThreadsWithTheSameResults) {

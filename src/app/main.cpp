@@ -1,7 +1,7 @@
 // pipelay: statics (and, later, dynamics) of an offshore pipeline from the vessel to the seabed.
 //
 //   pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet]   run a scene
-//           [--cores N]                                       ... on 1 or 2 threads
+//           [--cores N] [--cpu auto|any|N]                    ... on 1 or 2 threads, placed
 //           [--restart CHECKPOINT [--from-stage NAME]]        ... resumed from a checkpoint
 //   pipelay --check SCENE.yaml                               validate a scene without solving
 //   pipelay --help                                           options and the scene format
@@ -11,6 +11,7 @@
 // 4. print the summary ("label: value unit" per line) and where the time went.
 #include <sched.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -18,17 +19,19 @@
 #include <iostream>
 #include <string>
 
+#include "beam/corotational_element.h"
 #include "io/result_writer.h"
 #include "io/scene_reader.h"
 #include "model/build_model.h"
 #include "solver/parallel.h"
 #include "stages/stage_runner.h"
+#include "timing/cpu_placement.h"
 #include "timing/timers.h"
 
 namespace {
 
 const char* kUsage =
-    "usage: pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet] [--cores N]\n"
+    "usage: pipelay SCENE.yaml [-o OUTDIR] [--overwrite] [--quiet] [--cores N] [--cpu WHERE]\n"
     "               [--restart CHECKPOINT [--from-stage NAME]]\n"
     "       pipelay --check SCENE.yaml\n"
     "       pipelay --help\n"
@@ -41,6 +44,11 @@ const char* kUsage =
     "  --cores N      1 or 2: evaluate the model on this many threads (default: 2 for 100\n"
     "                 elements or more when the process runs alone, without mpirun, and may\n"
     "                 use two CPUs; else 1). The results are the same, bit for bit\n"
+    "  --cpu WHERE    the CPU of the solver's thread: auto (default) times a short probe on each\n"
+    "                 CPU and keeps the solver on the fastest, when it evaluates on one thread\n"
+    "                 and the run has the machine to itself (not under mpirun; the CPUs of a\n"
+    "                 virtual machine may differ in speed); any: wherever the system puts it;\n"
+    "                 N: on CPU N\n"
     "  --restart CHECKPOINT\n"
     "                 resume from a checkpoint (OUTDIR/checkpoints/*.h5: one at the end of every\n"
     "                 stage, and inside dynamic stages with checkpoint_every/checkpoint_interval):\n"
@@ -58,6 +66,7 @@ struct Options {
   std::string scene, output, restart, fromStage;
   bool check = false, help = false, overwrite = false, quiet = false;
   int threads = 0;  // 0: the default (defaultThreads)
+  std::string cpu = "auto";  // placeSolverThread's request
 };
 
 // Two threads when this process is the only rank, may run on two CPUs, and the model is large
@@ -75,6 +84,55 @@ int defaultThreads(const pipelay::Model& model) {
   return CPU_COUNT(&cpus) >= 2 ? 2 : 1;
 }
 
+// The CPU placement's probe (timing/cpu_placement.h): the beam's kernel on eight bent elements
+// with their tangents, the largest piece of a time step's arithmetic (1.2-1.6 us a call on the
+// sandbox), ten times.
+void placementProbe() {
+  static const std::array<pipelay::ElementNodes, pipelay::kElementLanes> nodes = [] {
+    std::array<pipelay::ElementNodes, pipelay::kElementLanes> n;
+    for (int i = 0; i < pipelay::kElementLanes; ++i) {
+      const double bend = 0.01 * (i + 1);
+      n[i] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(5.0, 0.1 * bend, -bend),
+              Eigen::Quaterniond(Eigen::AngleAxisd(bend, Eigen::Vector3d::UnitY())),
+              Eigen::Quaterniond(Eigen::AngleAxisd(-bend, Eigen::Vector3d(0, 0.6, 0.8)))};
+    }
+    return n;
+  }();
+  const double restLength[pipelay::kElementLanes] = {5, 5, 5, 5, 5, 5, 5, 5};
+  pipelay::BeamStiffness stiffness[pipelay::kElementLanes];
+  for (pipelay::BeamStiffness& k : stiffness) k = {3.5e9, 9.0e6, 7.0e6};
+  pipelay::CorotationalResponse response[pipelay::kElementLanes];
+  for (int call = 0; call < 10; ++call)
+    pipelay::evaluateCorotationalElements(pipelay::kElementLanes, nodes.data(), restLength,
+                                          stiffness, true, response);
+}
+
+// The solver's thread placed as `request` asks (timing/cpu_placement.h). "auto" pins only a run on
+// one evaluation thread: with two, pinned threads waited longer for each other than the free ones
+// (200-element J-lay: 6 %).
+pipelay::CpuPlacement placeSolver(const std::string& request, int threads) {
+  std::string notHere;
+  if (request == "auto")
+    notHere = threads > 1 ? "two evaluation threads" : pipelay::reasonNotToPlace(pipelay::mpiSize() > 1);
+  if (notHere.empty()) return pipelay::placeSolverThread(request, placementProbe);
+  pipelay::CpuPlacement none;
+  none.reason = notHere;
+  return none;
+}
+
+// "cpu: solver on CPU 0 (probe 4.1 us; CPU 1: 5.8 us)", or why nothing was pinned.
+std::string describe(const pipelay::CpuPlacement& p) {
+  if (p.solverCpu < 0) return "cpu: not pinned (" + p.reason + ")";
+  std::string text = "cpu: solver on CPU " + std::to_string(p.solverCpu);
+  for (std::size_t i = 0; i < p.probeSeconds.size(); ++i) {
+    char probe[64];
+    std::snprintf(probe, sizeof probe, "%sCPU %d: %.1f us", i == 0 ? " (probe " : "; ", p.cpus[i],
+                  1e6 * p.probeSeconds[i]);
+    text += probe;
+  }
+  return text + (p.probeSeconds.empty() ? "" : ")");
+}
+
 bool parse(int argc, char** argv, Options& o, std::string& error) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -87,6 +145,12 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
       const std::string n = argv[i];
       if (n != "1" && n != "2") return error = "--cores needs 1 or 2, not '" + n + "'", false;
       o.threads = std::stoi(n);
+    } else if (a == "--cpu") {
+      if (++i == argc) return error = "--cpu needs auto, any or a CPU number", false;
+      o.cpu = argv[i];
+      if (o.cpu != "auto" && o.cpu != "any" &&
+          (o.cpu.empty() || o.cpu.find_first_not_of("0123456789") != std::string::npos))
+        return error = "--cpu needs auto, any or a CPU number, not '" + o.cpu + "'", false;
     } else if (a == "-o") {
       if (++i == argc) return error = "-o needs a folder", false;
       o.output = argv[i];
@@ -175,8 +239,12 @@ int main(int argc, char** argv) {
       run.restart = &checkpoint;
       run.fromStage = options.fromStage;
     }
-    pipelay::StageRunner runner(scene, model, timers,
-                                options.threads > 0 ? options.threads : defaultThreads(model));
+    const int threads = options.threads > 0 ? options.threads : defaultThreads(model);
+    // Before any helper thread starts (StageRunner's), which would inherit the solver's pin.
+    const pipelay::CpuPlacement cpus = placeSolver(options.cpu, threads);
+    timers.add("cpu placement", cpus.seconds);
+    if (root && !options.quiet) std::printf("%s\n", describe(cpus).c_str());
+    pipelay::StageRunner runner(scene, model, timers, threads);
     const auto lines = runner.run(run);
     if (root) {
       std::printf("nodes: %d\nelements: %d\n", model.nodeCount(), model.elementCount());

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <utility>
 
+#include "timing/cpu_placement.h"
+
 namespace pipelay {
 
 namespace {
@@ -83,6 +85,7 @@ std::exception_ptr WorkerThread::waitForWorker(unsigned id) {
 }
 
 void WorkerThread::loop() {
+  placeEvaluationThread();  // off the solver's CPU, when it has one of its own
   unsigned seen = 0;
   for (;;) {
     const Clock::time_point sleepAt = Clock::now() + kSpinTime;
