@@ -120,7 +120,7 @@ pipelay::CpuPlacement placeSolver(const std::string& request, int threads) {
   return none;
 }
 
-// "cpu: solver on CPU 0 (probe 4.1 us; CPU 1: 5.8 us)", or why nothing was pinned.
+// "cpu: solver on CPU 0 (probe CPU 0: 10.1 us; CPU 1: 13.2 us)", or why nothing was pinned.
 std::string describe(const pipelay::CpuPlacement& p) {
   if (p.solverCpu < 0) return "cpu: not pinned (" + p.reason + ")";
   std::string text = "cpu: solver on CPU " + std::to_string(p.solverCpu);
@@ -241,8 +241,10 @@ int main(int argc, char** argv) {
     }
     const int threads = options.threads > 0 ? options.threads : defaultThreads(model);
     // Before any helper thread starts (StageRunner's), which would inherit the solver's pin.
+    const auto placing = std::chrono::steady_clock::now();
     const pipelay::CpuPlacement cpus = placeSolver(options.cpu, threads);
-    timers.add("cpu placement", cpus.seconds);
+    timers.add("cpu placement",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - placing).count());
     if (root && !options.quiet) std::printf("%s\n", describe(cpus).c_str());
     pipelay::StageRunner runner(scene, model, timers, threads);
     const auto lines = runner.run(run);

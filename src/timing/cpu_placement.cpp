@@ -77,7 +77,6 @@ std::string reasonNotToPlace(bool underMpi) {
 }
 
 CpuPlacement placeSolverThread(const std::string& request, const std::function<void()>& probe) {
-  const auto start = Clock::now();
   CpuPlacement p;
   cpu_set_t allowed;
   if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) {
@@ -127,7 +126,6 @@ CpuPlacement placeSolverThread(const std::string& request, const std::function<v
       pinCallingThread(allowed);
     }
   }
-  p.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return p;
 }
 

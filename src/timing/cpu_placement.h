@@ -4,10 +4,12 @@
 // the slow one changes from one quarter of an hour to the next), and Linux starts a run on either:
 // the J-lay's 1800 s of lay took 0.90 s or 1.23 s from one start to the next. So a run that
 // evaluates on one thread and has the machine to itself times a probe of its own work on each CPU
-// it may use (a few tenths of a millisecond in all) and keeps its solver thread on the fastest
-// (12 runs alternated with unpinned ones: median 1.01 s against 1.12 s). The probe must be real
-// work: small loops of multiply-adds, loads or branches ran equally fast on both vCPUs while the
-// element kernels (large code) ran a quarter slower on one.
+// it may use (about a millisecond in all, most of it the first call of that work) and keeps its
+// solver thread on the fastest. Alternated with unpinned runs (12 each): median 1.01 s against
+// 1.12 s while one vCPU stayed slower for minutes; the same while both were equally fast; no
+// better than chance while their speeds changed from one second to the next. The probe must be
+// real work: small loops of multiply-adds, loads or branches ran equally fast on both vCPUs while
+// the element kernels (large code) ran a quarter slower on one.
 //
 // Nothing is pinned under mpirun (the launcher binds the ranks), with a single CPU, while another
 // process is running (two pinned runs could end up on one CPU; the scheduler spreads unpinned
@@ -23,11 +25,10 @@
 namespace pipelay {
 
 struct CpuPlacement {
-  int solverCpu = -1;               // -1: nothing pinned
-  std::string reason;               // why not, when nothing was pinned
-  std::vector<int> cpus;            // the CPUs probed, in order
+  int solverCpu = -1;                // -1: nothing pinned
+  std::string reason;                // why not, when nothing was pinned
+  std::vector<int> cpus;             // the CPUs probed, in order
   std::vector<double> probeSeconds;  // and each one's best probe time
-  double seconds = 0;               // the placement's own cost
 };
 
 // Why "auto" should not pin in this process (under mpirun; another process running), or "".
