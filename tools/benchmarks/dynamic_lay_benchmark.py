@@ -5,7 +5,9 @@
                                                       [--scene VARIANT.yaml]
 
 --scene takes a variant of the scene instead (another solver setting, say, or an older binary's own
-copy of the scene to compare with); --cores 1|2 passes pipelay's option (one thread or two).
+copy of the scene to compare with); --cores 1|2 and --cpu auto|any|N pass pipelay's options (one
+thread or two; where the solver's thread runs: builds compared on the same CPU with --cpu N see
+the same machine, as the sandbox's two vCPUs are at times not equally fast).
 
 For each mesh the static stages are solved once; then the lay stage is run twice from the
 checkpoint they leave (`--restart ... --from-stage lay`), with lay stages of different length
@@ -88,9 +90,10 @@ def main():
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
     parser.add_argument("--cores", choices=["1", "2"],
                         help="pipelay's --cores (default: pipelay's own choice)")
+    parser.add_argument("--cpu", help="pipelay's --cpu: auto, any or a CPU number (default: auto)")
     args = parser.parse_args()
     base = open(args.scene).read()
-    cores = ["--cores", args.cores] if args.cores else []
+    cores = (["--cores", args.cores] if args.cores else []) + (["--cpu", args.cpu] if args.cpu else [])
     dt = float(re.search(r"time_step: ([0-9.]+)", base).group(1))
     with tempfile.TemporaryDirectory() as work:
         for n in args.elements:
