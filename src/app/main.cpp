@@ -148,8 +148,7 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
     } else if (a == "--cpu") {
       if (++i == argc) return error = "--cpu needs auto, any or a CPU number", false;
       o.cpu = argv[i];
-      if (o.cpu != "auto" && o.cpu != "any" &&
-          (o.cpu.empty() || o.cpu.find_first_not_of("0123456789") != std::string::npos))
+      if (!pipelay::isCpuRequest(o.cpu))
         return error = "--cpu needs auto, any or a CPU number, not '" + o.cpu + "'", false;
     } else if (a == "-o") {
       if (++i == argc) return error = "-o needs a folder", false;

@@ -61,6 +61,11 @@ int runningProcesses() {
 
 }  // namespace
 
+bool isCpuRequest(const std::string& request) {
+  return request == "auto" || request == "any" ||
+         (!request.empty() && request.find_first_not_of("0123456789") == std::string::npos);
+}
+
 int fastestCpu(const std::vector<double>& probeSeconds) {
   return static_cast<int>(std::min_element(probeSeconds.begin(), probeSeconds.end()) -
                           probeSeconds.begin());
@@ -89,14 +94,10 @@ CpuPlacement placeSolverThread(const std::string& request, const std::function<v
   if (request == "any") {
     p.reason = "--cpu any";
   } else if (request != "auto") {
-    std::size_t end = 0;
-    int cpu = -1;
-    try {
-      cpu = std::stoi(request, &end);
-    } catch (const std::exception&) {
-    }
-    if (end != request.size() || cpu < 0)
+    if (!isCpuRequest(request))
       throw std::invalid_argument("--cpu needs auto, any or a CPU number, not '" + request + "'");
+    // Digits only: too many for an int are past CPU_SETSIZE too.
+    const int cpu = request.size() > 6 ? CPU_SETSIZE : std::stoi(request);
     if (cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed))
       throw std::invalid_argument("--cpu " + request + ": this process may not run on that CPU");
     chosen = cpu;

@@ -31,6 +31,9 @@ struct CpuPlacement {
   std::vector<double> probeSeconds;  // and each one's best probe time
 };
 
+// Whether request is one placeSolverThread takes: "auto", "any" or a CPU number (digits).
+bool isCpuRequest(const std::string& request);
+
 // Why "auto" should not pin in this process (under mpirun; another process running), or "".
 std::string reasonNotToPlace(bool underMpi);
 
